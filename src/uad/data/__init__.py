@@ -1,0 +1,1 @@
+"""Data sources (synthetic town, nuScenes) that produce the batch of DESIGN.md §3."""
