@@ -21,6 +21,17 @@ LIST_KEYS = ("rois", "gt_boxes_3d", "gt_boxes_2d", "meta")
 # ego_status layout, planning frame: vx, vy (m/s), ax, ay (m/s^2), yaw rate (rad/s), speed (m/s)
 EGO_STATUS_FIELDS = ("vx", "vy", "ax", "ay", "yaw_rate", "speed")
 NUM_CAMERAS = 6
+CAMERA_NAMES = (
+    "CAM_FRONT",
+    "CAM_FRONT_RIGHT",
+    "CAM_FRONT_LEFT",
+    "CAM_BACK",
+    "CAM_BACK_LEFT",
+    "CAM_BACK_RIGHT",
+)
+# images are RGB in [0, 1], then normalised with the ImageNet statistics the timm backbones expect
+IMAGE_MEAN = (0.485, 0.456, 0.406)
+IMAGE_STD = (0.229, 0.224, 0.225)
 NUM_FUTURE_STEPS = 6
 OCCUPANCY_SIZE = 200
 BOUNDARY_SIZE = 1000
@@ -53,6 +64,20 @@ GT_BOXES_2D_SPEC = {
     "visible": (torch.float32, ()),
     "instance": (torch.long, ()),
 }
+
+
+def normalize_images(rgb: torch.Tensor) -> torch.Tensor:
+    """RGB in [0, 1], [..., 3, H, W] -> normalised network input."""
+    mean = torch.tensor(IMAGE_MEAN, dtype=rgb.dtype, device=rgb.device)[:, None, None]
+    std = torch.tensor(IMAGE_STD, dtype=rgb.dtype, device=rgb.device)[:, None, None]
+    return (rgb - mean) / std
+
+
+def denormalize_images(images: torch.Tensor) -> torch.Tensor:
+    """Inverse of `normalize_images` (for detectors and visualisation), clamped to [0, 1]."""
+    mean = torch.tensor(IMAGE_MEAN, dtype=images.dtype, device=images.device)[:, None, None]
+    std = torch.tensor(IMAGE_STD, dtype=images.dtype, device=images.device)[:, None, None]
+    return (images * std + mean).clamp(0, 1)
 
 
 def collate(samples: list[dict]) -> dict:
