@@ -1,0 +1,38 @@
+# Training entry point: `python train.py [experiment=...] [overrides]`.
+# Composes data, labels, model, optimiser, trainer, loggers and callbacks; fits; then evaluates the
+# best checkpoint on the val split and prints the paper-layout metric tables.
+defaults:
+  - _self_
+  - data: synthetic
+  - detector: simulated
+  - labels: default
+  - model: uad_synthetic
+  - optimizer: adamw
+  - scheduler: warmup_cosine
+  - trainer: default
+  - logger: tensorboard
+  - callbacks: default
+  - paths: default
+  - hydra: default
+  - experiment: null
+  - ablation: null
+  - debug: null
+  - optional local: default
+
+task_name: train
+# a short name for this configuration; run directories are grouped by it
+run_name: ${hydra:runtime.choices.experiment}
+seed: 42
+# null | a checkpoint path | a run directory | "last" (newest last.ckpt of this run_name)
+ckpt_path: null
+# evaluate the best checkpoint on the val split after fitting
+evaluate: true
+# per-command mean-trajectory baseline row in the final tables (fitted on the train split)
+baseline: true
+# ratio of the backbone's learning rate to the rest (BEVFormer / UniAD: 0.1)
+backbone_lr_mult: 0.1
+# open-loop metric protocols computed during validation and evaluation
+metrics:
+  protocols: [uniad, temavg, bevplanner]
+  by_command: true
+tags: []

@@ -1,0 +1,17 @@
+# Lightning Trainer; every field is a Trainer argument.
+_target_: lightning.pytorch.trainer.Trainer
+default_root_dir: ${paths.output_dir}
+min_epochs: 1
+max_epochs: 24
+max_steps: -1
+accelerator: auto
+devices: 1
+precision: 32-true
+# gradient clipping by global norm (UniAD / BEVFormer: max_norm 35)
+gradient_clip_val: 35.0
+gradient_clip_algorithm: norm
+check_val_every_n_epoch: 1
+log_every_n_steps: 10
+num_sanity_val_steps: 0
+deterministic: false
+enable_progress_bar: true

@@ -1,0 +1,67 @@
+"""Checkpoint paths and the model-config check that keeps eval honest."""
+
+from __future__ import annotations
+
+import glob
+import os
+from pathlib import Path
+
+import torch
+
+
+def resolve_ckpt_path(ckpt_path: str | None, log_dir: str, task_name: str, run_name: str) -> str | None:
+    """A checkpoint file, a run directory (its checkpoints/last.ckpt), or "last": the newest
+    last.ckpt among runs of this run_name. Raises naming what was looked for."""
+    if ckpt_path in (None, "", "null"):
+        return None
+    if ckpt_path == "last":
+        pattern = os.path.join(log_dir, task_name, str(run_name), "**", "checkpoints", "last.ckpt")
+        found = sorted(glob.glob(pattern, recursive=True), key=os.path.getmtime)
+        if not found:
+            raise FileNotFoundError(f"ckpt_path=last: no checkpoint matches {pattern}")
+        return found[-1]
+    path = Path(ckpt_path)
+    if path.is_dir():
+        for candidate in (path / "checkpoints" / "last.ckpt", path / "last.ckpt"):
+            if candidate.is_file():
+                return str(candidate)
+        raise FileNotFoundError(f"ckpt_path={ckpt_path}: directory has no checkpoints/last.ckpt")
+    if not path.is_file():
+        raise FileNotFoundError(f"ckpt_path={ckpt_path}: no such checkpoint file")
+    return str(path)
+
+
+def run_dir_of(ckpt_path: str) -> Path:
+    """The run directory a checkpoint was written into (parent of its checkpoints/ folder)."""
+    path = Path(ckpt_path).resolve()
+    return path.parent.parent if path.parent.name == "checkpoints" else path.parent
+
+
+def load_checkpoint(ckpt_path: str) -> dict:
+    return torch.load(ckpt_path, map_location="cpu", weights_only=False)
+
+
+def flatten(d: dict, prefix: str = "") -> dict:
+    out = {}
+    for key, value in d.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(flatten(value, f"{name}."))
+        else:
+            out[name] = value
+    return out
+
+
+def config_differences(saved: dict, current: dict) -> list[str]:
+    """Human-readable list of keys whose values differ between two nested configs."""
+    a, b = flatten(saved), flatten(current)
+    diffs = []
+    for key in sorted(set(a) | set(b)):
+        va, vb = a.get(key, "<missing>"), b.get(key, "<missing>")
+        if _normalise(va) != _normalise(vb):
+            diffs.append(f"model.{key}: checkpoint={va!r} config={vb!r}")
+    return diffs
+
+
+def _normalise(value):
+    return list(value) if isinstance(value, tuple) else value

@@ -1,0 +1,39 @@
+"""Child-process command for Lightning DDP under Hydra, in single runs and in multiruns alike.
+
+Lightning re-launches `sys.argv` for ranks > 0 with `hydra.run.dir` set to the *run-mode* directory.
+Inside a multirun that is wrong twice: argv still holds `-m` and the whole sweep (each rank would
+start its own sweep), and the run-mode directory is not the job's. Here the child gets exactly the
+job's overrides and the job's output directory, so all ranks of a sweep job share one run dir.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+
+
+def hydra_child_command(local_rank: int) -> tuple[Sequence[str], str]:
+    from hydra.core.hydra_config import HydraConfig
+    from hydra.utils import get_original_cwd, to_absolute_path
+
+    import __main__
+
+    hydra_cfg = HydraConfig.get()
+    if __main__.__spec__ is None:
+        command = [sys.executable, to_absolute_path(sys.argv[0])]
+    else:
+        command = [sys.executable, "-m", __main__.__spec__.name]
+    command += list(hydra_cfg.overrides.task)
+    command += [
+        f"hydra.run.dir={hydra_cfg.runtime.output_dir}",
+        f"hydra.job.name={hydra_cfg.job.name}_rank{local_rank}",
+        "hydra.output_subdir=null",
+    ]
+    return command, get_original_cwd()
+
+
+def install() -> None:
+    """Route Lightning's subprocess launcher through `hydra_child_command`."""
+    from lightning.pytorch.strategies.launchers import subprocess_script
+
+    subprocess_script._hydra_subprocess_cmd = hydra_child_command

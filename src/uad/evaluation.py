@@ -1,0 +1,68 @@
+"""Evaluation of a checkpoint on one split, shared by `uad.train` (after fitting) and `uad.eval`.
+
+One pass over the split updates the model's metrics and the mean-trajectory baseline's, so the
+baseline costs no extra rendering or image decoding.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import lightning as L
+from lightning.pytorch.utilities import rank_zero_only
+
+from uad.lit import UADLitModule
+
+MODEL_ROW = "UAD (ours)"
+BASELINE_ROW = "Mean-trajectory baseline"
+
+
+def fit_baseline(datamodule):
+    """Per-command mean trajectory of the train split, from its targets alone (no images)."""
+    from uad.metrics import MeanTrajectoryBaseline
+
+    dataset = datamodule.dataset(split=datamodule.train_split, labeler=None)
+    traj, mask, command = dataset.trajectory_targets()
+    return MeanTrajectoryBaseline.fit(traj, mask, command)
+
+
+def run_evaluation(
+    trainer: L.Trainer,
+    lit: UADLitModule,
+    datamodule,
+    ckpt_path: str | None,
+    split: str = "val",
+    baseline: bool = True,
+) -> dict:
+    """Validate/test `lit` (weights from ckpt_path) on `split`; returns {row name: flat metrics}."""
+    if baseline and lit.baseline is None:
+        lit.baseline = fit_baseline(datamodule)
+    stage = "test" if split == "test" else "val"
+    run = trainer.test if stage == "test" else trainer.validate
+    logged = run(lit, datamodule=datamodule, ckpt_path=ckpt_path, verbose=False)[0]
+    rows = {MODEL_ROW: _strip(logged, f"{stage}/")}
+    if lit.baseline is not None:
+        rows[BASELINE_ROW] = _strip(logged, f"{stage}_baseline/")
+    return rows
+
+
+def _strip(logged: dict, prefix: str) -> dict:
+    return {k[len(prefix) :]: float(v) for k, v in logged.items() if k.startswith(prefix)}
+
+
+@rank_zero_only
+def write_report(rows: dict, output_dir: str | Path, title: str, objectness_curves=None) -> str:
+    """metrics.json + tables.md (+ the objectness PR/ROC figure) in output_dir; returns the Markdown."""
+    from uad.metrics.tables import format_report
+
+    output_dir = Path(output_dir)
+    output_dir.mkdir(parents=True, exist_ok=True)
+    (output_dir / "metrics.json").write_text(json.dumps(rows, indent=2, sort_keys=True))
+    markdown = format_report(rows, title=title)
+    (output_dir / "tables.md").write_text(markdown)
+    if objectness_curves is not None:
+        from uad.metrics.objectness import plot_curves
+
+        plot_curves(objectness_curves, output_dir / "objectness_pr_roc.png")
+    return markdown

@@ -1,0 +1,139 @@
+"""The LightningModule: thin glue between the model, its losses, the metrics and the optimiser."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import lightning as L
+import torch
+
+from uad.geometry import angular_labels
+from uad.optim import param_groups
+
+
+class UADLitModule(L.LightningModule):
+    """Builds `uad.model.UAD` from a plain config dict (stored in the checkpoint), trains it with
+    `model.loss`, and accumulates the open-loop and objectness metrics on val/test."""
+
+    def __init__(
+        self,
+        model: dict,
+        optimizer: Callable | None = None,
+        scheduler: Callable | None = None,
+        backbone_lr_mult: float = 0.1,
+        metrics: dict | None = None,
+    ):
+        super().__init__()
+        from uad.model import UAD
+
+        self.save_hyperparameters({"model": model, "backbone_lr_mult": backbone_lr_mult, "metrics": metrics})
+        self.model = UAD.from_dict(model)
+        self.optimizer_factory = optimizer
+        self.scheduler_factory = scheduler
+        self.backbone_lr_mult = backbone_lr_mult
+        metrics = metrics or {}
+        self.metric_options = {
+            "protocols": tuple(metrics.get("protocols", ("uniad", "temavg", "bevplanner"))),
+            "by_command": bool(metrics.get("by_command", True)),
+        }
+        self.planning = torch.nn.ModuleDict({stage: self._planning_metrics() for stage in ("val", "test")})
+        self.objectness = torch.nn.ModuleDict(
+            {stage: self._objectness_metrics() for stage in ("val", "test")}
+        )
+        # optional per-command mean-trajectory baseline scored on the same batches (not a parameter)
+        self.baseline = None
+        self.baseline_planning = torch.nn.ModuleDict(
+            {stage: self._planning_metrics() for stage in ("val", "test")}
+        )
+        self.objectness_curves: dict = {}
+
+    def _planning_metrics(self):
+        from uad.metrics import PlanningMetrics
+
+        return PlanningMetrics(**self.metric_options)
+
+    def _objectness_metrics(self):
+        from uad.metrics import ObjectnessMetrics
+
+        return ObjectnessMetrics(by_command=self.metric_options["by_command"])
+
+    def forward(self, batch: dict) -> dict:
+        return self.model(batch)
+
+    def training_step(self, batch: dict, batch_idx: int) -> torch.Tensor:
+        outputs = self.model(batch)
+        total, terms = self.model.loss(batch, outputs)
+        if not torch.isfinite(total):
+            values = ", ".join(f"{k}={float(v):.4g}" for k, v in terms.items())
+            raise FloatingPointError(
+                f"non-finite training loss {float(total)} at global step {self.global_step} "
+                f"(epoch {self.current_epoch}, batch {batch_idx}); terms: {values}"
+            )
+        batch_size = batch["gt_traj"].shape[0]
+        self.log("train/loss", total, prog_bar=True, sync_dist=True, batch_size=batch_size)
+        for name, value in terms.items():
+            self.log(f"train/{name}", value, sync_dist=True, batch_size=batch_size)
+        return total
+
+    def objectness_targets(self, batch: dict) -> torch.Tensor:
+        """Y_obj [B, K] for the angular model, or M flattened [B, Hb*Wb] for the no-angular ablation."""
+        partition = getattr(self.model, "partition", None)
+        if partition is None:
+            return batch["bev_mask"].flatten(1).float()
+        return angular_labels(batch["bev_mask"], partition.cell_sector, partition.num_sectors)
+
+    def _evaluation_step(self, stage: str, batch: dict) -> dict:
+        outputs = self.model(batch)
+        self.planning[stage].update(outputs["traj"], batch)
+        if self.baseline is not None:
+            self.baseline_planning[stage].update(self.baseline.predict(batch).to(outputs["traj"]), batch)
+        if "objectness" in outputs and "bev_mask" in batch:
+            probs = torch.sigmoid(outputs["objectness"])
+            self.objectness[stage].update(probs, self.objectness_targets(batch), batch["command"])
+        return outputs
+
+    def validation_step(self, batch: dict, batch_idx: int) -> dict:
+        return self._evaluation_step("val", batch)
+
+    def test_step(self, batch: dict, batch_idx: int) -> dict:
+        return self._evaluation_step("test", batch)
+
+    def _log_epoch(self, stage: str) -> None:
+        # metric states are sums reduced across ranks inside compute(): every rank logs the same value
+        values = {f"{stage}/{k}": v for k, v in self.planning[stage].compute().items()}
+        if self.objectness[stage].update_count:
+            values.update({f"{stage}/{k}": v for k, v in self.objectness[stage].compute().items()})
+            self.objectness_curves[stage] = self.objectness[stage].curves()
+        if self.baseline is not None:
+            values.update(
+                {f"{stage}_baseline/{k}": v for k, v in self.baseline_planning[stage].compute().items()}
+            )
+        self.log_dict(
+            {k: torch.as_tensor(v, dtype=torch.float32) for k, v in values.items()}, sync_dist=False
+        )
+        for metric in (self.planning[stage], self.objectness[stage], self.baseline_planning[stage]):
+            metric.reset()
+
+    def on_validation_epoch_end(self) -> None:
+        self._log_epoch("val")
+
+    def on_test_epoch_end(self) -> None:
+        self._log_epoch("test")
+
+    def on_save_checkpoint(self, checkpoint: dict) -> None:
+        # the wandb run id travels with the checkpoint so that `ckpt_path=last` continues the same run
+        for logger in self.loggers:
+            if type(logger).__name__ == "WandbLogger":
+                checkpoint["wandb_run_id"] = logger.version
+
+    def configure_optimizers(self):
+        if self.optimizer_factory is None:
+            raise ValueError("UADLitModule needs an `optimizer` (a partial of a torch optimiser) to train")
+        lr = self.optimizer_factory.keywords.get("lr", 2e-4)
+        optimizer = self.optimizer_factory(param_groups(self.model, lr, self.backbone_lr_mult))
+        if self.scheduler_factory is None:
+            return optimizer
+        scheduler = self.scheduler_factory(
+            optimizer, total_steps=int(self.trainer.estimated_stepping_batches)
+        )
+        return {"optimizer": optimizer, "lr_scheduler": {"scheduler": scheduler, "interval": "step"}}

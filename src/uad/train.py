@@ -1,0 +1,114 @@
+"""`python train.py [experiment=...]`: fit, then evaluate the best checkpoint on the val split.
+
+`train(cfg)` is linear: data, model, callbacks, loggers, trainer, fit, evaluate; it returns
+`(metrics, objects)` so tests can call it in-process.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import hydra
+import lightning as L
+from hydra.utils import instantiate
+from lightning.pytorch.utilities import rank_zero_info, rank_zero_only
+from omegaconf import DictConfig, OmegaConf, open_dict
+
+from uad import ddp_hydra
+from uad.checkpoint import config_differences, load_checkpoint, resolve_ckpt_path, run_dir_of
+from uad.evaluation import run_evaluation, write_report
+from uad.instantiate import instantiate_callbacks, instantiate_loggers
+from uad.lit import UADLitModule
+
+
+def train(cfg: DictConfig) -> tuple[dict, dict]:
+    ddp_hydra.install()
+    L.seed_everything(cfg.seed, workers=True)
+    output_dir = Path(cfg.paths.output_dir)
+    ckpt_path = resolve_ckpt_path(cfg.ckpt_path, cfg.paths.log_dir, cfg.task_name, cfg.run_name)
+    model_cfg = OmegaConf.to_container(cfg.model, resolve=True)
+    if ckpt_path:
+        _continue_run(cfg, ckpt_path, model_cfg)
+    save_resolved_config(cfg, output_dir)
+
+    datamodule = instantiate(cfg.data)
+    lit = UADLitModule(
+        model=model_cfg,
+        optimizer=instantiate(cfg.optimizer),
+        scheduler=instantiate(cfg.scheduler),
+        backbone_lr_mult=cfg.backbone_lr_mult,
+        metrics=OmegaConf.to_container(cfg.metrics, resolve=True),
+    )
+    if cfg.baseline:
+        from uad.evaluation import fit_baseline
+
+        lit.baseline = fit_baseline(datamodule)
+    callbacks = instantiate_callbacks(cfg.get("callbacks"))
+    loggers = instantiate_loggers(cfg.get("logger"))
+    trainer: L.Trainer = instantiate(cfg.trainer, callbacks=callbacks, logger=loggers or False)
+    for logger in loggers:
+        logger.log_hyperparams(OmegaConf.to_container(cfg, resolve=True))
+
+    objects = {"cfg": cfg, "datamodule": datamodule, "model": lit, "trainer": trainer}
+    try:
+        trainer.fit(lit, datamodule=datamodule, ckpt_path=ckpt_path)
+        metrics = {k: float(v) for k, v in trainer.callback_metrics.items()}
+        if cfg.evaluate:
+            best = trainer.checkpoint_callback.best_model_path if trainer.checkpoint_callback else ""
+            rows = run_evaluation(trainer, lit, datamodule, best or None, split="val", baseline=cfg.baseline)
+            markdown = write_report(
+                rows,
+                output_dir,
+                title=f"{cfg.run_name} (val)",
+                objectness_curves=lit.objectness_curves.get("val"),
+            )
+            rank_zero_info(f"\nbest checkpoint: {best}\n\n{markdown}")
+            metrics.update({f"eval/{k}": v for k, v in rows["UAD (ours)"].items()})
+            objects["rows"] = rows
+    finally:
+        _finish_wandb(loggers)
+    return metrics, objects
+
+
+def _continue_run(cfg: DictConfig, ckpt_path: str, model_cfg: dict) -> None:
+    """Resume into the original run: same checkpoint folder, logger folders and wandb run."""
+    checkpoint = load_checkpoint(ckpt_path)
+    diffs = config_differences(checkpoint["hyper_parameters"]["model"], model_cfg)
+    if diffs:
+        raise ValueError(
+            f"cannot resume from {ckpt_path}: its model config differs:\n  " + "\n  ".join(diffs)
+        )
+    run_dir = run_dir_of(ckpt_path)
+    with open_dict(cfg):
+        if cfg.get("callbacks") and cfg.callbacks.get("model_checkpoint"):
+            cfg.callbacks.model_checkpoint.dirpath = str(run_dir / "checkpoints")
+        for node in (cfg.get("logger") or {}).values():
+            if node is not None and "save_dir" in node:
+                node.save_dir = str(run_dir)
+            if node is not None and "wandb_run_id" in checkpoint and "id" in node:
+                node.id = checkpoint["wandb_run_id"]
+    rank_zero_info(f"resuming {ckpt_path} into {run_dir}")
+
+
+@rank_zero_only
+def save_resolved_config(cfg: DictConfig, output_dir: Path) -> None:
+    output_dir.mkdir(parents=True, exist_ok=True)
+    OmegaConf.save(cfg, output_dir / "config_resolved.yaml", resolve=True)
+
+
+def _finish_wandb(loggers: list) -> None:
+    if any(type(logger).__name__ == "WandbLogger" for logger in loggers):
+        import wandb
+
+        wandb.finish()
+
+
+@hydra.main(version_base="1.3", config_path="../../conf", config_name="train")
+def main(cfg: DictConfig) -> float | None:
+    metrics, _ = train(cfg)
+    # the value a Hydra sweeper optimises: validation L2 (NoAvg) of the final evaluation
+    return metrics.get("eval/noavg/l2_avg")
+
+
+if __name__ == "__main__":
+    main()
