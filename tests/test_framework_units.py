@@ -1,0 +1,54 @@
+"""Unit tests of the framework's small pieces: schedule, parameter groups, checkpoint handling."""
+
+import pytest
+import torch
+
+from uad.checkpoint import config_differences, resolve_ckpt_path, run_dir_of
+from uad.optim import param_groups, warmup_cosine
+
+
+def test_warmup_then_cosine_to_min_ratio():
+    opt = torch.optim.SGD([torch.nn.Parameter(torch.zeros(1))], lr=1.0)
+    sched = warmup_cosine(opt, total_steps=110, warmup_steps=10, warmup_ratio=0.5, min_lr_ratio=0.01)
+    lrs = []
+    for _ in range(110):
+        lrs.append(opt.param_groups[0]["lr"])
+        opt.step()
+        sched.step()
+    assert lrs[0] == pytest.approx(0.5)
+    assert lrs[5] == pytest.approx(0.75)
+    assert lrs[10] == pytest.approx(1.0)
+    assert lrs[60] == pytest.approx(0.01 + 0.99 * 0.5)
+    assert opt.param_groups[0]["lr"] == pytest.approx(0.01)
+
+
+def test_backbone_gets_scaled_learning_rate():
+    model = torch.nn.Module()
+    model.backbone = torch.nn.Linear(2, 2)
+    model.head = torch.nn.Linear(2, 2)
+    groups = {g["name"]: g for g in param_groups(model, lr=1e-3, backbone_lr_mult=0.1)}
+    assert groups["backbone"]["lr"] == pytest.approx(1e-4) and groups["main"]["lr"] == pytest.approx(1e-3)
+    assert len(groups["backbone"]["params"]) == 2 and len(groups["main"]["params"]) == 2
+
+
+def test_config_differences_name_each_key():
+    saved = {"theta": 4, "decoder": {"window": 2, "layers": 6}, "augment": {"rotations": [90, 180]}}
+    current = {"theta": 8, "decoder": {"window": 2, "layers": 6}, "augment": {"rotations": (90, 180)}}
+    assert config_differences(saved, current) == ["model.theta: checkpoint=4 config=8"]
+    current["extra"] = 1
+    assert "model.extra: checkpoint='<missing>' config=1" in config_differences(saved, current)
+
+
+def test_resolve_ckpt_path(tmp_path):
+    assert resolve_ckpt_path(None, str(tmp_path), "train", "x") is None
+    with pytest.raises(FileNotFoundError, match="ckpt_path=last: no checkpoint matches"):
+        resolve_ckpt_path("last", str(tmp_path), "train", "synthetic")
+    run = tmp_path / "train" / "synthetic" / "runs" / "r1"
+    (run / "checkpoints").mkdir(parents=True)
+    (run / "checkpoints" / "last.ckpt").write_bytes(b"x")
+    found = resolve_ckpt_path("last", str(tmp_path), "train", "synthetic")
+    assert found.endswith("r1/checkpoints/last.ckpt")
+    assert resolve_ckpt_path(str(run), str(tmp_path), "train", "synthetic") == found
+    assert run_dir_of(found) == run.resolve()
+    with pytest.raises(FileNotFoundError, match="no such checkpoint file"):
+        resolve_ckpt_path(str(tmp_path / "nope.ckpt"), str(tmp_path), "train", "x")
