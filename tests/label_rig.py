@@ -46,3 +46,38 @@ def project_box(corners: torch.Tensor, lidar2img: torch.Tensor, cam: int) -> tor
     assert (p[:, 2] > 0).all(), "box must be in front of the camera"
     uv = p[:, :2] / p[:, 2:3]
     return torch.cat([uv.min(0).values, uv.max(0).values]).float()
+
+
+class RigDataset:
+    """A few samples on the rig: noise images, one GT box per camera; for the pseudo-label script tests."""
+
+    def __init__(
+        self, split: str = "val", labeler=None, num_samples: int = 4, height: int = 48, width: int = 80
+    ):
+        self.split, self.labeler = split, labeler
+        self.num_samples, self.height, self.width = num_samples, height, width
+
+    def __len__(self) -> int:
+        return self.num_samples
+
+    def __getitem__(self, index: int) -> dict:
+        from uad.data.batch import normalize_images
+
+        gen = torch.Generator().manual_seed(index)
+        h, w = self.height, self.width
+        boxes = torch.tensor([[w * 0.3, h * 0.3, w * 0.6, h * 0.7]]).repeat(6, 1)
+        sample = {
+            "images": normalize_images(torch.rand(1, 6, 3, h, w, generator=gen)),
+            "lidar2img": camera_rig(h, w)[None],
+            "meta": {"token": f"{self.split}/sample-{index:03d}", "image_size": (h, w), "split": self.split},
+            "gt_boxes_2d": {
+                "boxes": boxes,
+                "cam": torch.arange(6),
+                "label": torch.zeros(6, dtype=torch.long),
+                "visible": torch.ones(6),
+                "instance": torch.arange(6),
+            },
+        }
+        if self.labeler is not None:
+            sample.update(self.labeler(sample))
+        return sample

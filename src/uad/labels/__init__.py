@@ -10,10 +10,12 @@ from uad.labels.bev_mask import bev_object_mask, pillar_points
 from uad.labels.filters import RoiFilter, prompt_groups
 from uad.labels.gt2d import GT2DBoxes
 from uad.labels.labeler import PretextLabeler
+from uad.labels.simulated import SimulatedDetector
 
 __all__ = [
     "GT2DBoxes",
     "PretextLabeler",
+    "SimulatedDetector",
     "RoiFilter",
     "bev_object_mask",
     "pillar_points",

@@ -1,0 +1,22 @@
+# Cache an ROI detector's raw output over one split:
+#   python scripts/pseudo_labels.py data=nuscenes detector=grounding_dino split=train detector.model=/weights/gdino
+defaults:
+  - _self_
+  - data: synthetic
+  - detector: grounding_dino
+  - paths: default
+  - hydra: default
+  - optional local: default
+
+task_name: pseudo_labels
+run_name: ${hydra:runtime.choices.detector}
+# the dataset is built with labeler=None: the data config's `labeler: ${labels}` resolves to null
+labels: null
+# which split of the data source to run over (train | val | test)
+split: train
+# where the cache lives; one directory per detector config (a second config is refused there)
+cache_dir: ${paths.data_dir}/roi_cache/${hydra:runtime.choices.data}-${hydra:runtime.choices.detector}
+# process only the first N samples of the split (null = all); a later run resumes after them
+limit: null
+# samples per detector forward (each brings all its cameras)
+batch_size: 2

@@ -1,0 +1,229 @@
+"""ROI cache and the pseudo-label script with a tiny GroundingDINO built here (nothing downloaded)."""
+
+import importlib.util
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+
+from uad.labels import PretextLabeler
+from uad.labels.cache import RoiCache, RoiCacheError, cache_version
+from uad.labels.cached import CachedRois
+from uad.labels.grounding_dino import GroundingDinoRois, build_prompt, token_spans
+
+ROOT = Path(__file__).resolve().parents[1]
+VOCAB = ["[PAD]", "[UNK]", "[CLS]", "[SEP]", "[MASK]", ".", "vehicle", "pedes", "##trian", "barrier", "car"]
+DATA_YAML = """\
+dataset:
+  _target_: label_rig.RigDataset
+  _partial_: true
+  num_samples: 4
+labeler: ${labels}
+"""
+
+
+@pytest.fixture(scope="module")
+def tiny_gdino(tmp_path_factory) -> Path:
+    from transformers import (
+        BertConfig,
+        BertTokenizer,
+        GroundingDinoConfig,
+        GroundingDinoForObjectDetection,
+        GroundingDinoImageProcessor,
+        GroundingDinoProcessor,
+        SwinConfig,
+    )
+
+    root = tmp_path_factory.mktemp("gdino")
+    (root / "vocab.txt").write_text("\n".join(VOCAB) + "\n")
+    processor = GroundingDinoProcessor(
+        image_processor=GroundingDinoImageProcessor(size={"shortest_edge": 48, "longest_edge": 80}),
+        tokenizer=BertTokenizer(str(root / "vocab.txt")),
+    )
+    swin = SwinConfig(
+        embed_dim=8, depths=[1, 1, 1, 1], num_heads=[1, 1, 1, 1], window_size=4, out_indices=[2, 3, 4]
+    )
+    bert = BertConfig(
+        vocab_size=len(VOCAB),
+        hidden_size=16,
+        num_hidden_layers=1,
+        num_attention_heads=1,
+        intermediate_size=16,
+        max_position_embeddings=32,
+    )
+    config = GroundingDinoConfig(
+        backbone_config=swin,
+        text_config=bert,
+        d_model=32,  # GroupNorm(32, d_model) in the input projection
+        encoder_layers=1,
+        decoder_layers=2,  # the box heads of decoder layers > 0 are tied to layer 0
+        encoder_ffn_dim=32,
+        decoder_ffn_dim=32,
+        encoder_attention_heads=2,  # the text enhancer uses half of them
+        decoder_attention_heads=2,
+        encoder_n_points=1,
+        decoder_n_points=1,
+        num_queries=12,
+        max_text_len=32,
+    )
+    torch.manual_seed(0)
+    GroundingDinoForObjectDetection(config).save_pretrained(root)
+    processor.save_pretrained(root)
+    return root
+
+
+def conf_dir(tmp_path: Path) -> Path:
+    extra = tmp_path / "conf"
+    (extra / "data").mkdir(parents=True)
+    (extra / "data" / "rig.yaml").write_text(DATA_YAML)
+    return extra
+
+
+def overrides(model: Path, cache_dir: Path, extra: Path, *more) -> list[str]:
+    return [
+        "data=rig",
+        f"detector.model={model}",
+        "detector.min_score=0.0",
+        "detector.device=cpu",
+        f"cache_dir={cache_dir}",
+        f"hydra.searchpath=[file://{extra}]",
+        *more,
+    ]
+
+
+def load_script():
+    spec = importlib.util.spec_from_file_location("pseudo_labels", ROOT / "scripts" / "pseudo_labels.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_prompt_word_spans_cover_word_pieces(tiny_gdino):
+    from transformers import AutoProcessor
+
+    text, chars = build_prompt(["vehicle", "pedestrian", "barrier"])
+    assert text == "vehicle . pedestrian . barrier ."
+    tok = AutoProcessor.from_pretrained(tiny_gdino, local_files_only=True).tokenizer
+    spans = token_spans(tok(text, return_offsets_mapping=True)["offset_mapping"], chars)
+    assert spans == [[1], [3, 4], [6]]  # [CLS] vehicle . pedes ##trian . barrier . [SEP]
+
+
+class FakeDetector(torch.nn.Module):
+    """Stands in for the network: fixed logits per query so the span scoring can be checked exactly."""
+
+    dtype = torch.float32
+
+    def __init__(self, logits, boxes):
+        super().__init__()
+        self.logits, self.boxes = logits, boxes
+
+    def forward(self, pixel_values, **kwargs):
+        n = pixel_values.shape[0]
+        return type(
+            "Out", (), {"logits": self.logits.expand(n, -1, -1), "pred_boxes": self.boxes.expand(n, -1, -1)}
+        )
+
+
+def test_grounding_dino_scores_are_max_over_each_word_span(tiny_gdino):
+    from label_rig import RigDataset
+
+    det = GroundingDinoRois(model=str(tiny_gdino), min_score=0.3, device="cpu")
+    det.load()
+    logits = torch.full((1, 3, 32), -10.0)
+    logits[0, 0, 4] = 2.0  # "##trian": a pedestrian through its second word piece
+    logits[0, 1, [1, 6]] = torch.tensor([0.5, 1.0])  # vehicle vs barrier: barrier wins
+    logits[0, 2, 1] = -2.0  # below min_score
+    boxes = torch.tensor([[[0.5, 0.5, 0.2, 0.4], [0.25, 0.5, 0.1, 0.1], [0.5, 0.5, 0.1, 0.1]]])
+    det._model = FakeDetector(logits, boxes)
+    sample = RigDataset()[0]
+    out = det(sample)
+    assert out["cam"].tolist() == [c for c in range(6) for _ in range(2)]
+    assert out["label"][:2].tolist() == [1, 2]  # pedestrian, barrier
+    assert out["score"][:2] == pytest.approx(torch.sigmoid(torch.tensor([2.0, 1.0])).tolist())
+    h, w = sample["meta"]["image_size"]
+    assert out["boxes"][0].tolist() == pytest.approx([0.4 * w, 0.3 * h, 0.6 * w, 0.7 * h])
+
+
+def test_grounding_dino_rejects_unknown_prompt_and_missing_weights(tmp_path):
+    with pytest.raises(ValueError, match="unknown prompt word.*'bus'"):
+        GroundingDinoRois(model="x", prompts=["vehicle", "bus"])
+    det = GroundingDinoRois(model=str(tmp_path / "nothing"), device="cpu")
+    with pytest.raises(OSError, match="grounding_dino: cannot load .*nothing"):
+        det.load()
+
+
+def test_cache_round_trip_is_normalised_and_errors_name_the_sample(tmp_path):
+    cache = RoiCache.create(tmp_path / "c", {"name": "x", "k": 1})
+    rois = {
+        "boxes": torch.tensor([[10.0, 20.0, 40.0, 60.0]]),
+        "cam": torch.tensor([3]),
+        "score": torch.tensor([0.5]),
+        "label": torch.tensor([1]),
+    }
+    cache.write("scene-1/frame 7", rois, (90, 160))
+    assert cache.has("scene-1/frame 7") and not cache.has("other")
+    half = cache.read("scene-1/frame 7", (45, 80))  # any training resolution
+    assert half["boxes"].tolist() == [[5.0, 10.0, 20.0, 30.0]] and half["cam"].tolist() == [3]
+    with pytest.raises(RoiCacheError, match="holds version .* Use another cache_dir"):
+        RoiCache.create(tmp_path / "c", {"name": "x", "k": 2})
+    with pytest.raises(RoiCacheError, match="stale ROI cache .* expected abc"):
+        RoiCache.open(tmp_path / "c", version="abc")
+    with pytest.raises(RoiCacheError, match="no ROI cache at .*missing"):
+        CachedRois(str(tmp_path / "none"))({"meta": {"token": "t", "image_size": (9, 16)}})
+    with pytest.raises(RoiCacheError, match="no entry for sample 'other'"):
+        CachedRois(str(tmp_path / "c"))({"meta": {"token": "other", "image_size": (9, 16)}})
+    assert cache_version({"name": "x", "k": 1}) == cache.version
+
+
+@pytest.mark.slow
+def test_pseudo_labels_script_runs_tiny_gdino_and_resumes(tiny_gdino, tmp_path):
+    extra, cache_dir = conf_dir(tmp_path), tmp_path / "cache"
+    env = {**os.environ, "PYTHONPATH": f"{ROOT / 'tests'}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
+    first = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "scripts" / "pseudo_labels.py"),
+            *overrides(tiny_gdino, cache_dir, extra, "limit=2"),
+        ],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert first.returncode == 0, first.stderr[-3000:]
+    assert "ROIs / image" in first.stdout
+    entries = sorted(p.name for p in (cache_dir / "entries").glob("*.pt"))
+    assert len(entries) == 2
+
+    script = load_script()
+    with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("pseudo_labels", overrides=overrides(tiny_gdino, cache_dir, extra, "batch_size=3"))
+    stats = script.run(cfg)
+    assert (stats["skipped"], stats["samples"], stats["images"]) == (2, 2, 12)
+    assert len(list((cache_dir / "entries").glob("*.pt"))) == 4
+    assert stats["rois"] == 12 * 12  # min_score 0: every query of every image is kept
+
+    # the cache serves the labeler at another resolution, filters applied at load
+    from label_rig import RigDataset
+
+    labeler = PretextLabeler(CachedRois(str(cache_dir)), conf_threshold=0.0, rule_filter=False, bev_size=20)
+    labelled = RigDataset(split="train", labeler=labeler)[3]
+    assert labelled["rois"]["boxes"].shape == (72, 4) and labelled["bev_mask"].shape == (20, 20)
+
+    # damage one entry, make another stale: a re-run names the sample
+    token = "train/sample-001"
+    path = RoiCache.open(cache_dir).entry_path(token)
+    path.write_bytes(b"not a torch file")
+    with pytest.raises(RoiCacheError, match=f"corrupt ROI cache entry for sample '{token}' at .*{path.name}"):
+        script.run(cfg)
+    entry_path = RoiCache.open(cache_dir).entry_path("train/sample-002")
+    entry = torch.load(entry_path, weights_only=True)
+    entry["version"] = "0000"
+    torch.save(entry, entry_path)
+    with pytest.raises(RoiCacheError, match="stale ROI cache entry for sample 'train/sample-002'"):
+        RoiCache.open(cache_dir).read("train/sample-002", (48, 80))
