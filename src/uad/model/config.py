@@ -1,0 +1,209 @@
+"""Typed model configuration: one dataclass per component, validated on construction.
+
+The YAML files in conf/model/ are plain nodes with exactly these fields; `UADConfig.from_dict`
+builds the tree and rejects unknown keys, so a typo in an override fails loudly. The image size is
+owned by the data config; `image_size` here only records the input the model expects and is checked
+in `forward` (null accepts any size).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+from uad.geometry import num_sectors, rotation_quarter_turns
+
+PRETRAINED_CHOICES = ("none", "imagenet", "coco", "nuimages")
+
+
+@dataclass
+class BackboneConfig:
+    name: str = "resnet50"  # any timm model name that supports features_only
+    pretrained: str = (
+        "none"  # none | imagenet | coco | nuimages: selects <weights_dir>/<name>_<pretrained>.pth
+    )
+    checkpoint: str | None = None  # explicit local weight file; wins over `pretrained`
+    weights_dir: str = "weights"  # where `pretrained` looks for files
+    out_indices: list[int] = field(
+        default_factory=lambda: [2, 3, 4]
+    )  # timm feature levels (strides 8, 16, 32)
+    frozen_stages: int = 1  # stem + this many stages get no gradient (-1: train everything)
+    norm_eval: bool = True  # keep BatchNorm in eval mode while training (BEVFormer)
+
+    def __post_init__(self):
+        import timm
+
+        if not timm.is_model(self.name):
+            close = timm.list_models(f"*{self.name.split('_')[0]}*")[:8]
+            raise ValueError(f"model.backbone.name={self.name!r} is not a timm model (similar: {close})")
+        if self.pretrained not in PRETRAINED_CHOICES:
+            raise ValueError(
+                f"model.backbone.pretrained={self.pretrained!r} must be one of {PRETRAINED_CHOICES}"
+            )
+        if not self.out_indices or any(i < 0 for i in self.out_indices):
+            raise ValueError(f"model.backbone.out_indices={self.out_indices} must be non-empty, >= 0")
+        if self.frozen_stages < -1:
+            raise ValueError(f"model.backbone.frozen_stages={self.frozen_stages} must be >= -1")
+
+
+@dataclass
+class EncoderConfig:
+    layers: int = 3  # BEVFormer encoder layers
+    heads: int = 8  # attention heads of both deformable attentions
+    points: int = 2  # sampling points per head, level and pillar height (spatial cross-attention)
+    temporal_points: int = 4  # sampling points per head and frame (temporal self-attention)
+    pillar_heights: list[float] = field(default_factory=lambda: [-4.5, -2.17, 0.17, 2.5])  # metres, z up
+    ffn_dim: int = 512  # hidden width of the feed-forward block
+    chunk: int = 8192  # queries per grid_sample chunk (bounds memory at 200x200)
+
+    def __post_init__(self):
+        for key in ("layers", "heads", "points", "temporal_points", "ffn_dim", "chunk"):
+            if getattr(self, key) <= 0:
+                raise ValueError(f"model.encoder.{key}={getattr(self, key)} must be > 0")
+        if not self.pillar_heights:
+            raise ValueError("model.encoder.pillar_heights must list at least one height")
+
+
+@dataclass
+class PerceptionConfig:
+    heads: int = 8  # heads of the angular-query cross-attention
+    ffn_dim: int = 512
+
+
+@dataclass
+class DecoderConfig:
+    window: int = 1  # neighbouring sectors each side a feature point attends to; -1 = all K
+    circular_update: bool = True  # False: the sector features stay F_a in every layer
+    heads: int = 8
+    min_std: float = 0.1  # floor of the Gaussian heads' sigma (keeps the KL finite)
+
+    def __post_init__(self):
+        if self.window < -1:
+            raise ValueError(f"model.decoder.window={self.window} must be >= -1 (-1 = all sectors)")
+        if self.min_std <= 0:
+            raise ValueError(f"model.decoder.min_std={self.min_std} must be > 0")
+
+
+@dataclass
+class PlannerConfig:
+    heads: int = 8  # heads of the ego-query cross-attention
+
+
+@dataclass
+class LossConfig:
+    spat: float = 2.0  # angular objectness BCE
+    drm: float = 0.1  # dreaming KL
+    imi: float = 1.0  # imitation L1
+    dir: float = 2.0  # direction CE
+    cons: float = 1.0  # directional consistency L1
+
+    def __post_init__(self):
+        for key, value in dataclasses.asdict(self).items():
+            if not value >= 0:
+                raise ValueError(f"model.loss.{key}={value} must be >= 0 (0 disables the term)")
+
+
+@dataclass
+class AugmentConfig:
+    rotations: list[float] = field(default_factory=lambda: [90.0, 180.0, 270.0])  # degrees; [] = off
+
+    def __post_init__(self):
+        turns = []
+        for r in self.rotations:
+            try:
+                k = rotation_quarter_turns(r)
+            except ValueError as err:
+                raise ValueError(f"model.augment.rotations: {err}") from None
+            if k == 0:
+                raise ValueError(f"model.augment.rotations: {r} is the identity view (already view 0)")
+            turns.append(k)
+        if len(set(turns)) != len(turns):
+            raise ValueError(f"model.augment.rotations={self.rotations} repeats a view")
+
+
+@dataclass
+class UADConfig:
+    bev_size: int = 50  # BEV cells per side (the grid is square)
+    half_range: float = 51.2  # metres from the ego to the BEV edge
+    channels: int = 64  # C, width of every feature
+    num_steps: int = 6  # T future steps = dreaming-decoder layers = ego queries
+    angular: bool = True  # False: BEV cells play the sectors' role (no-angular ablation)
+    theta: float = 4.0  # partition angle in degrees, must divide 360
+    delta: float = 1.2  # direction-label threshold in metres
+    use_ego_status: bool = False  # feed ego_status to the plan head (the paper's diamond rows)
+    image_size: list[int] | None = None  # expected [H, W] of the input images; null = any
+    compile: bool = False  # torch.compile the backbone and BEV encoder in place
+    channels_last: bool = False  # channels_last memory format for the backbone
+    backbone: BackboneConfig = field(default_factory=BackboneConfig)
+    encoder: EncoderConfig = field(default_factory=EncoderConfig)
+    perception: PerceptionConfig = field(default_factory=PerceptionConfig)
+    decoder: DecoderConfig = field(default_factory=DecoderConfig)
+    planner: PlannerConfig = field(default_factory=PlannerConfig)
+    loss: LossConfig = field(default_factory=LossConfig)
+    augment: AugmentConfig = field(default_factory=AugmentConfig)
+
+    def __post_init__(self):
+        if isinstance(self.bev_size, (list, tuple)):
+            if len(self.bev_size) != 2 or self.bev_size[0] != self.bev_size[1]:
+                raise ValueError(f"model.bev_size={list(self.bev_size)}: the BEV grid must be square")
+            self.bev_size = int(self.bev_size[0])
+        if int(self.bev_size) != self.bev_size or self.bev_size <= 0:
+            raise ValueError(f"model.bev_size={self.bev_size} must be a positive integer")
+        if not self.half_range > 0:
+            raise ValueError(f"model.half_range={self.half_range} must be > 0 metres")
+        try:
+            num_sectors(self.theta)
+        except ValueError as err:
+            raise ValueError(f"model.theta: {err}") from None
+        if self.num_steps <= 0 or self.delta <= 0:
+            raise ValueError(f"model.num_steps={self.num_steps} and model.delta={self.delta} must be > 0")
+        if self.image_size is not None:
+            if len(self.image_size) != 2 or any(int(s) != s or s <= 0 for s in self.image_size):
+                raise ValueError(f"model.image_size={self.image_size} must be [H, W] positive integers")
+        for key, heads in (
+            ("encoder", self.encoder.heads),
+            ("perception", self.perception.heads),
+            ("decoder", self.decoder.heads),
+            ("planner", self.planner.heads),
+        ):
+            if self.channels % heads:
+                raise ValueError(
+                    f"model.channels={self.channels} must be divisible by model.{key}.heads={heads}"
+                )
+        if self.channels % 4:
+            raise ValueError(f"model.channels={self.channels} must be divisible by 4 (position encodings)")
+
+    @classmethod
+    def from_dict(cls, d: dict) -> UADConfig:
+        return _build(cls, dict(d), "model")
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+def _build(cls, d: dict, where: str):
+    """Nested dataclass from a plain dict; unknown keys are an error naming the key."""
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(d) - set(fields))
+    if unknown:
+        raise ValueError(f"{where}: unknown config keys {unknown} (known: {sorted(fields)})")
+    kwargs = {}
+    for name, value in d.items():
+        sub = _SUBCONFIGS.get(name) if cls is UADConfig else None
+        if sub is not None and isinstance(value, dict):
+            value = _build(sub, value, f"{where}.{name}")
+        elif isinstance(value, tuple):
+            value = list(value)
+        kwargs[name] = value
+    return cls(**kwargs)
+
+
+_SUBCONFIGS = {
+    "backbone": BackboneConfig,
+    "encoder": EncoderConfig,
+    "perception": PerceptionConfig,
+    "decoder": DecoderConfig,
+    "planner": PlannerConfig,
+    "loss": LossConfig,
+    "augment": AugmentConfig,
+}

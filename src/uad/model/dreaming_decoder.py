@@ -1,0 +1,82 @@
+"""Angular-wise dreaming decoder: a world model over sectors, one layer per future step.
+
+Layer t:  s = CrossAttention(Q^{t-1}, F^t) per sector (padding masked);  Q^t = GRU(s, Q^{t-1});
+circular update F^{t+1} = F^t + CrossAttention(F^t, Q^t), where each feature point attends to the
+queries of its own and `window` neighbouring sectors (gathered: cost K*N*(2w+1), linear in the
+number of cells); prior head on Q^{t-1}, posterior head on Q^t -> diagonal Gaussians, and the
+dreaming loss is KL(posterior || prior) averaged over steps, sectors and channels.
+"""
+
+from __future__ import annotations
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from uad.model.attention import MaskedCrossAttention
+from uad.model.config import DecoderConfig
+
+
+def gaussian_kl(mu_p, std_p, mu_q, std_q) -> torch.Tensor:
+    """KL(N(mu_p, std_p) || N(mu_q, std_q)) per element, diagonal Gaussians."""
+    return torch.log(std_q / std_p) + (std_p**2 + (mu_p - mu_q) ** 2) / (2 * std_q**2) - 0.5
+
+
+class GaussianHead(nn.Module):
+    def __init__(self, channels: int, min_std: float):
+        super().__init__()
+        self.proj, self.min_std = nn.Linear(channels, 2 * channels), min_std
+
+    def forward(self, q: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        mu, raw = self.proj(q).chunk(2, -1)
+        return mu, F.softplus(raw) + self.min_std
+
+
+class DreamingLayer(nn.Module):
+    def __init__(self, cfg: DecoderConfig, channels: int, dream: bool):
+        super().__init__()
+        self.observe = MaskedCrossAttention(channels, cfg.heads)
+        self.gru = nn.GRUCell(channels, channels)
+        self.update = MaskedCrossAttention(channels, cfg.heads) if cfg.circular_update else None
+        self.prior = GaussianHead(channels, cfg.min_std) if dream else None
+        self.posterior = GaussianHead(channels, cfg.min_std) if dream else None
+
+    def forward(self, q_prev, feats, valid, neighbours):
+        """Q^{t-1} [B, K, C], F^t [B, K, N, C], valid [K, N] -> Q^t, F^{t+1}, KL [B] | None."""
+        s = self.observe(q_prev[:, :, None], feats, valid[:, None, :])[:, :, 0]  # (B, K, C)
+        q = self.gru(s.flatten(0, 1), q_prev.flatten(0, 1)).view_as(q_prev)  # (B, K, C)
+        if self.update is not None:
+            if neighbours is None:  # every point attends to all K queries
+                upd = self.update(feats.flatten(1, 2), q).view_as(feats)  # (B, K, N, C)
+            else:
+                index, nvalid = neighbours
+                keys = q[:, index]  # (B, K, M, C): own + neighbouring sectors' queries
+                upd = self.update(feats, keys, nvalid[:, None, :])  # (B, K, N, C)
+            feats = feats + upd * valid[None, :, :, None]  # padding stays exactly zero
+        kl = None
+        if self.prior is not None:
+            mu_q, std_q = self.prior(q_prev)
+            mu_p, std_p = self.posterior(q)
+            kl = gaussian_kl(mu_p, std_p, mu_q, std_q).mean((1, 2))  # (B,)
+        return q, feats, kl
+
+
+class DreamingDecoder(nn.Module):
+    def __init__(self, cfg: DecoderConfig, channels: int, steps: int, dream: bool):
+        super().__init__()
+        self.layers = nn.ModuleList(DreamingLayer(cfg, channels, dream) for _ in range(steps))
+
+    def forward(self, q0, feats, valid, neighbours, return_features: bool = False) -> dict:
+        """Q_a [B, K, C], F_a [B, K, N, C] -> queries [B, T, K, C], kl [B] | None, (features T x F^t)."""
+        q, queries, kls, seen = q0, [], [], []
+        for layer in self.layers:
+            if return_features:
+                seen.append(feats)
+            q, feats, kl = layer(q, feats, valid, neighbours)
+            queries.append(q)
+            if kl is not None:
+                kls.append(kl)
+        out = {"queries": torch.stack(queries, 1), "kl": torch.stack(kls, 1).mean(1) if kls else None}
+        if return_features:
+            out["features"] = seen
+        return out

@@ -1,0 +1,56 @@
+"""Direction-aware planner: T ego queries, a UniAD-style PlanHead and the direction head.
+
+Ego query t attends to the angular queries Q_a^t of decoder step t (or to the BEV tokens in the
+no-angular ablation). PlanHead: each ego feature is fused with a command embedding (and, with
+`use_ego_status`, an ego-status embedding) by Linear-LayerNorm-ReLU, a regression MLP gives the
+per-step displacement and the cumulative sum over time gives P_traj [B, T, 2] in metres.
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+from uad.data.batch import EGO_STATUS_FIELDS
+from uad.model.attention import MaskedCrossAttention
+from uad.model.config import PlannerConfig
+
+NUM_COMMANDS = 3
+
+
+class Planner(nn.Module):
+    def __init__(self, cfg: PlannerConfig, channels: int, steps: int, use_ego_status: bool, direction: bool):
+        super().__init__()
+        self.ego_queries = nn.Parameter(torch.randn(steps, channels) * 0.02)
+        self.attn = MaskedCrossAttention(channels, cfg.heads)
+        self.norm = nn.LayerNorm(channels)
+        self.command_embed = nn.Embedding(NUM_COMMANDS, channels)
+        self.ego_embed = (
+            nn.Sequential(
+                nn.Linear(len(EGO_STATUS_FIELDS), channels),
+                nn.ReLU(inplace=True),
+                nn.Linear(channels, channels),
+            )
+            if use_ego_status
+            else None
+        )
+        fused = channels * (3 if use_ego_status else 2)
+        self.fuser = nn.Sequential(nn.Linear(fused, channels), nn.LayerNorm(channels), nn.ReLU(inplace=True))
+        self.regression = nn.Sequential(
+            nn.Linear(channels, channels), nn.ReLU(inplace=True), nn.Linear(channels, 2)
+        )
+        self.direction = nn.Linear(channels, 3) if direction else None  # not built when loss.dir = 0
+
+    def forward(self, queries: torch.Tensor, command: torch.Tensor, ego_status: torch.Tensor | None = None):
+        """queries [B, T, K, C] (Q_a^1..Q_a^T), command long [B] -> traj [B, T, 2], direction [B, T, 3] | None."""
+        b, t, _, c = queries.shape
+        q = self.ego_queries[None].expand(b, -1, -1)  # (B, T, C)
+        q = self.norm(q + self.attn(q[:, :, None], queries)[:, :, 0])  # ego query t <- Q_a^t
+        parts = [q, self.command_embed(command)[:, None].expand(b, t, c)]
+        if self.ego_embed is not None:
+            if ego_status is None:
+                raise KeyError("model.use_ego_status=true but the batch has no 'ego_status'")
+            parts.append(self.ego_embed(ego_status)[:, None].expand(b, t, c))
+        deltas = self.regression(self.fuser(torch.cat(parts, -1)))  # (B, T, 2) per-step displacement
+        direction = None if self.direction is None else self.direction(q)
+        return deltas.cumsum(1), direction

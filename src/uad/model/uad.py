@@ -1,0 +1,177 @@
+"""UAD: images -> BEV -> angular perception -> dreaming decoder -> direction-aware planner.
+
+`forward(batch)` reads only `uad.data.batch.MODEL_INPUT_KEYS` and runs the stages in order
+(`encode_images`, `encode_bev`, `partition`, `decode`, `plan`), so a benchmark can time each one.
+`loss(batch, outputs)` adds the training-only direction-aware views: in training mode it rotates
+F_b (returned by forward as `bev`) and reruns partition -> decode -> plan on each rotated view.
+A term whose weight is 0 is neither computed nor is its head built (objectness for spat, the
+Gaussian heads for drm, the direction head for dir; cons skips the comparison). The plan head is the
+model's output, so imi = 0 only drops the term.
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+from uad.data.batch import model_inputs
+from uad.geometry import BevGrid
+from uad.model import losses
+from uad.model.angular import AngularPerception, Partition
+from uad.model.backbone import Backbone
+from uad.model.bev_encoder import BEVEncoder
+from uad.model.config import UADConfig
+from uad.model.direction_aware import rotate_ego_status, rotate_features, view_targets
+from uad.model.dreaming_decoder import DreamingDecoder
+from uad.model.planner import Planner
+
+TERMS = ("spat", "drm", "imi", "dir", "cons")
+
+
+class UAD(nn.Module):
+    def __init__(self, config: UADConfig | dict):
+        super().__init__()
+        cfg = config if isinstance(config, UADConfig) else UADConfig.from_dict(config)
+        self.config = cfg
+        c, w = cfg.channels, cfg.loss
+        self.grid = BevGrid(cfg.bev_size, cfg.half_range)
+        self.backbone = Backbone(cfg.backbone, c)
+        self.bev_encoder = BEVEncoder(cfg.encoder, c, len(cfg.backbone.out_indices), self.grid)
+        self.sectors = Partition(self.grid, cfg.theta, cfg.angular, c)
+        self.angular = AngularPerception(cfg.perception, c, self.sectors.num_tokens, with_head=w.spat > 0)
+        self.decoder = DreamingDecoder(cfg.decoder, c, cfg.num_steps, dream=w.drm > 0)
+        self.planner = Planner(cfg.planner, c, cfg.num_steps, cfg.use_ego_status, direction=w.dir > 0)
+        self._neighbours = self.sectors.neighbours(cfg.decoder.window)
+        if cfg.channels_last:
+            self.backbone.to(memory_format=torch.channels_last)
+        if cfg.compile:
+            self.backbone.compile()
+            self.bev_encoder.compile()
+
+    # ---- config carried by checkpoints -------------------------------------------------------
+    @classmethod
+    def from_dict(cls, d: dict) -> UAD:
+        return cls(UADConfig.from_dict(d))
+
+    def config_dict(self) -> dict:
+        return self.config.to_dict()
+
+    def check_config(self, d: dict) -> None:
+        """Raise naming every key where `d` (e.g. a checkpoint's config) differs from this model's."""
+        theirs, ours = _flatten(UADConfig.from_dict(d).to_dict()), _flatten(self.config_dict())
+        diff = [
+            f"{k}: {theirs.get(k)!r} != {ours.get(k)!r}"
+            for k in sorted(set(ours) | set(theirs))
+            if theirs.get(k) != ours.get(k)
+        ]
+        if diff:
+            raise ValueError("model config mismatch (checkpoint != current): " + "; ".join(diff))
+
+    # ---- stages ------------------------------------------------------------------------------
+    def encode_images(self, images: torch.Tensor) -> list[torch.Tensor]:
+        """images [B, Q, N, 3, H, W] -> L levels [B, Q, N, C, h, w]; history frames without gradient."""
+        b, nq, n = images.shape[:3]
+        current = self._backbone(images[:, -1].flatten(0, 1))  # L x (B*N, C, h, w)
+        if nq == 1:
+            return [f.view(b, 1, n, *f.shape[1:]) for f in current]
+        with torch.no_grad():
+            history = self._backbone(images[:, :-1].flatten(0, 2))  # L x (B*(Q-1)*N, C, h, w)
+        return [
+            torch.cat([h.view(b, nq - 1, n, *h.shape[1:]), f.view(b, 1, n, *f.shape[1:])], 1)
+            for h, f in zip(history, current)
+        ]
+
+    def _backbone(self, frames: torch.Tensor) -> list[torch.Tensor]:
+        if self.config.channels_last:
+            frames = frames.contiguous(memory_format=torch.channels_last)
+        return [f.contiguous() for f in self.backbone(frames)]
+
+    def encode_bev(self, feats, lidar2img, ego_motion, image_hw) -> torch.Tensor:
+        """-> F_b [B, C, Hb, Wb] of the current (last) frame."""
+        return self.bev_encoder(feats, lidar2img, ego_motion, image_hw)
+
+    def partition(self, bev: torch.Tensor) -> dict:
+        """Angular partition + angular perception: F_a [B, K, N, C], Q_a [B, K, C], objectness [B, K]."""
+        feats = self.sectors(bev)
+        queries, logits = self.angular(feats, self.sectors.valid, self.sectors.encoding)
+        return {"features": feats, "queries": queries, "objectness": logits}
+
+    def decode(self, part: dict, return_features: bool = False) -> dict:
+        """Dreaming decoder: queries [B, T, K, C] (Q_a^1..Q_a^T) and KL [B] when L_drm is on."""
+        return self.decoder(
+            part["queries"], part["features"], self.sectors.valid, self._neighbours, return_features
+        )
+
+    def plan(self, queries, command, ego_status=None) -> dict:
+        traj, direction = self.planner(queries, command, ego_status if self.config.use_ego_status else None)
+        return {"traj": traj, "direction": direction}
+
+    def head(self, bev, command, ego_status=None) -> dict:
+        """Everything after F_b; run once per view."""
+        part = self.partition(bev)
+        dec = self.decode(part)
+        out = {
+            "objectness": part["objectness"],
+            "kl": dec["kl"],
+            **self.plan(dec["queries"], command, ego_status),
+        }
+        return {k: v for k, v in out.items() if v is not None}
+
+    def forward(self, batch: dict) -> dict:
+        x = model_inputs(batch)
+        images = x["images"]
+        if images.dim() != 6:
+            raise ValueError(f"batch['images'] must be [B, Q, N, 3, H, W], got {tuple(images.shape)}")
+        hw = tuple(images.shape[-2:])
+        if self.config.image_size is not None and list(hw) != list(self.config.image_size):
+            raise ValueError(
+                f"batch['images'] are {list(hw)} (H, W) but model.image_size={self.config.image_size}"
+            )
+        bev = self.encode_bev(self.encode_images(images), x["lidar2img"], x["ego_motion"], hw)
+        out = self.head(bev, x["command"], x.get("ego_status"))
+        if self.training:
+            out["bev"] = bev
+        return out
+
+    # ---- objective ---------------------------------------------------------------------------
+    def loss(self, batch: dict, outputs: dict) -> tuple[torch.Tensor, dict]:
+        """L = sum_k w_k L_k over the views (original + rotations in training); terms are detached."""
+        cfg, w = self.config, self.config.loss
+        rotations = list(cfg.augment.rotations) if self.training else []
+        if rotations and "bev" not in outputs:
+            raise KeyError("outputs have no 'bev': call forward in training mode before loss with rotations")
+        views = [(0.0, outputs, view_targets(batch, self.sectors, cfg.delta))]
+        for r in rotations:
+            tgt = view_targets(batch, self.sectors, cfg.delta, r)
+            ego = rotate_ego_status(batch["ego_status"], r) if cfg.use_ego_status else None
+            views.append((r, self.head(rotate_features(outputs["bev"], r), tgt["command"], ego), tgt))
+        parts = {k: [] for k in TERMS}
+        for _, out, tgt in views:
+            if w.spat:
+                parts["spat"].append(losses.spatial_loss(out["objectness"], tgt["y_obj"]))
+            if w.drm:
+                parts["drm"].append(losses.dreaming_loss(out["kl"]))
+            if w.imi:
+                parts["imi"].append(losses.imitation_loss(out["traj"], tgt["gt_traj"], tgt["gt_traj_mask"]))
+            if w.dir:
+                parts["dir"].append(
+                    losses.direction_loss(out["direction"], tgt["direction"], tgt["gt_traj_mask"])
+                )
+        if w.cons and len(views) > 1:
+            parts["cons"].append(
+                losses.consistency_loss({r: o["traj"] for r, o, _ in views[1:]}, outputs["traj"])
+            )
+        zero = outputs["traj"].new_zeros(())
+        terms = {k: torch.stack(v).mean() if v else zero for k, v in parts.items()}
+        total = sum(getattr(w, k) * terms[k] for k in TERMS)
+        return total, {k: v.detach() for k, v in terms.items()}
+
+
+def _flatten(d: dict, prefix: str = "model") -> dict:
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(_flatten(v, f"{prefix}.{k}"))
+        else:
+            out[f"{prefix}.{k}"] = v
+    return out
