@@ -3,6 +3,8 @@ angular-objectness metrics, the mean-trajectory baseline and the paper-layout ta
 """
 
 from uad.metrics.aggregate import HORIZONS, PROTOCOL_KEYS, PROTOCOLS, aggregate
+from uad.metrics.baseline import MeanTrajectoryBaseline
+from uad.metrics.objectness import ObjectnessMetrics, plot_objectness_curves
 from uad.metrics.occupancy import (
     FINE_GRID,
     boundary_from_polygons,
@@ -15,18 +17,28 @@ from uad.metrics.planning import (
     intersections_bevplanner,
     l2_per_step,
 )
+from uad.metrics.planning_metrics import PlanningMetrics
+from uad.metrics.tables import command_table, latex_table, protocol_table, protocol_tables
 
 __all__ = [
     "FINE_GRID",
     "HORIZONS",
     "PROTOCOLS",
     "PROTOCOL_KEYS",
+    "MeanTrajectoryBaseline",
+    "ObjectnessMetrics",
+    "PlanningMetrics",
     "aggregate",
     "boundary_from_polygons",
+    "command_table",
     "collisions_bevplanner",
     "collisions_uniad",
     "intersections_bevplanner",
     "l2_per_step",
+    "latex_table",
     "occupancy_from_boxes",
+    "plot_objectness_curves",
+    "protocol_table",
+    "protocol_tables",
     "upsample_occupancy",
 ]

@@ -1,0 +1,158 @@
+"""Metric dicts (from `PlanningMetrics.compute()`) -> tables in the paper's layout (pure functions).
+
+* `protocol_table`: one protocol, rows = methods, L2 (m) / Collision (%) / Intersection (%) at
+  1 s, 2 s, 3 s, Avg (Tab. 1). The Intersection columns always hold the BEV-Planner intersection,
+  as Tab. 1 repeats it in its NoAvg and TemAvg blocks; they are left out when no row has one.
+* `protocol_tables`: the three protocol tables with headings.
+* `command_table`: Avg L2 / Avg Col per command plus overall, with sample counts (Tab. 7).
+* `latex_table`: the booktabs variant of `protocol_table` for the ablation scripts.
+Missing or NaN values print as "-".
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+from uad.metrics.aggregate import HORIZONS, PROTOCOL_KEYS, check_protocol
+
+TITLES = {
+    "uniad": "NoAvg (UniAD protocol)",
+    "temavg": "TemAvg (ST-P3 / VAD protocol)",
+    "bevplanner": "BEV-Planner protocol (collision at 0.1 m, yawed box)",
+}
+COMMAND_COLUMNS = (
+    ("straight", "go straight"),
+    ("left", "turn left"),
+    ("right", "turn right"),
+    ("", "Overall"),
+)
+_SUFFIXES = [f"{h}s" for h in HORIZONS] + ["avg"]
+
+
+def _columns(rows: Mapping[str, Mapping], protocol: str) -> list[tuple[str, list[str]]]:
+    """(group title, metric keys) of the table; Intersection only when some row has it."""
+    check_protocol(protocol)
+    key = PROTOCOL_KEYS[protocol]
+    groups = [
+        ("L2 (m)", [f"{key}/l2_{s}" for s in _SUFFIXES]),
+        ("Collision (%)", [f"{key}/col_{s}" for s in _SUFFIXES]),
+    ]
+    inter = [f"bevplanner/int_{s}" for s in _SUFFIXES]
+    if any(inter[-1] in r for r in rows.values()):
+        groups.append(("Intersection (%)", inter))
+    return groups
+
+
+def _fmt(value, digits: int) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "-"
+    return f"{float(value):.{digits}f}"
+
+
+def protocol_table(rows: Mapping[str, Mapping], protocol: str = "uniad", digits: int = 2) -> str:
+    """Markdown table, one row per method: {"UAD (ours)": metrics, "Mean-trajectory baseline": ...}."""
+    groups = _columns(rows, protocol)
+    head = ["Method"] + [f"{title} {s.replace('avg', 'Avg')}" for title, keys in groups for s in _SUFFIXES]
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join([":---"] + ["---:"] * (len(head) - 1)) + "|"]
+    for name, metrics in rows.items():
+        cells = [_fmt(metrics.get(k), digits) for _, keys in groups for k in keys]
+        lines.append("| " + " | ".join([name, *cells]) + " |")
+    return "\n".join(lines)
+
+
+def protocol_tables(
+    rows: Mapping[str, Mapping], protocols=("uniad", "temavg", "bevplanner"), digits: int = 2
+) -> str:
+    """The per-protocol tables under Markdown headings, with each protocol's sample count."""
+    parts = []
+    for protocol in protocols:
+        n = next(iter(rows.values()), {}).get(f"{PROTOCOL_KEYS[protocol]}/n")
+        count = f" — {int(n)} samples" if n is not None and not math.isnan(n) else ""
+        parts.append(f"### {TITLES[protocol]}{count}\n\n{protocol_table(rows, protocol, digits)}")
+    return "\n\n".join(parts) + "\n"
+
+
+def command_table(rows: Mapping[str, Mapping], protocol: str = "uniad", digits: int = 2) -> str:
+    """Tab. 7 layout: per command (and overall) Avg. L2 (m) and Avg. Col. (%), sample counts in the header."""
+    check_protocol(protocol)
+    key = PROTOCOL_KEYS[protocol]
+    first = next(iter(rows.values()), {})
+    head = ["Method"]
+    for group, title in COMMAND_COLUMNS:
+        prefix = f"{group}/" if group else ""
+        n = first.get(f"{prefix}{key}/n")
+        count = f" ({int(n)} samples)" if n is not None and not math.isnan(n) else ""
+        head += [f"{title}{count} Avg. L2 (m)", f"{title} Avg. Col. (%)"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join([":---"] + ["---:"] * (len(head) - 1)) + "|"]
+    for name, metrics in rows.items():
+        cells = []
+        for group, _ in COMMAND_COLUMNS:
+            prefix = f"{group}/" if group else ""
+            cells += [
+                _fmt(metrics.get(f"{prefix}{key}/l2_avg"), digits),
+                _fmt(metrics.get(f"{prefix}{key}/col_avg"), digits),
+            ]
+        lines.append("| " + " | ".join([name, *cells]) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def latex_table(
+    rows: Mapping[str, Mapping],
+    protocol: str = "uniad",
+    row_header: str = "Method",
+    caption: str | None = None,
+    label: str | None = None,
+    digits: int = 2,
+    bold_best: bool = True,
+) -> str:
+    """booktabs LaTeX table in the layout of `protocol_table`; the lowest value per column in bold."""
+    groups = _columns(rows, protocol)
+    keys = [k for _, ks in groups for k in ks]
+    best = {}
+    for k in keys:
+        values = [float(m[k]) for m in rows.values() if m.get(k) is not None and not math.isnan(float(m[k]))]
+        best[k] = round(min(values), digits) if values else None
+    spec = "l|" + "|".join("cccc" for _ in groups)
+    lines = [r"\begin{table}[t]", r"\centering"]
+    if caption:
+        lines.append(rf"\caption{{{caption}}}")
+    lines += [
+        rf"\begin{{tabular}}{{{spec}}}",
+        r"\toprule",
+        rf"\multirow{{2}}{{*}}{{{_tex(row_header)}}} & "
+        + " & ".join(rf"\multicolumn{{4}}{{c}}{{{_tex(title)} $\downarrow$}}" for title, _ in groups)
+        + r" \\",
+        " & " + " & ".join("1s & 2s & 3s & Avg." for _ in groups) + r" \\",
+        r"\midrule",
+    ]
+    for name, metrics in rows.items():
+        cells = []
+        for k in keys:
+            text = _fmt(metrics.get(k), digits)
+            is_best = (
+                bold_best
+                and text != "-"
+                and best[k] is not None
+                and round(float(metrics[k]), digits) == best[k]
+            )
+            cells.append(rf"\textbf{{{text}}}" if is_best and len(rows) > 1 else text)
+        lines.append(" & ".join([_tex(name), *cells]) + r" \\")
+    lines += [r"\bottomrule", r"\end{tabular}"]
+    if label:
+        lines.append(rf"\label{{{label}}}")
+    lines.append(r"\end{table}")
+    return "\n".join(lines) + "\n"
+
+
+def _tex(text: str) -> str:
+    """Escape the LaTeX specials that occur in method names and titles."""
+    for char, escaped in (
+        ("\\", r"\textbackslash{}"),
+        ("&", r"\&"),
+        ("%", r"\%"),
+        ("_", r"\_"),
+        ("#", r"\#"),
+    ):
+        text = text.replace(char, escaped)
+    return text
