@@ -1,33 +1,10 @@
-"""A six-camera rig with known intrinsics/extrinsics for the label tests (nuScenes-like yaws and FOVs).
-
-Cameras sit at the ego origin so that the angle of an image ray seen from the ego equals its angle
-seen from the camera; camera frame: x right, y down, z forward (OpenCV).
-"""
+"""Fixtures for the label tests: the ego-centred camera ring, box corners/projection, a tiny dataset."""
 
 import math
 
 import torch
 
-# heading of each optical axis, degrees CCW from +x (right); front looks along +y
-CAMERA_HEADINGS = (90.0, 35.0, 145.0, 270.0, 200.0, 340.0)
-CAMERA_FOVS = (70.0, 70.0, 70.0, 110.0, 70.0, 70.0)
-
-
-def camera_rig(height: int = 90, width: int = 160) -> torch.Tensor:
-    """lidar2img [6, 4, 4] for images of `height` x `width` pixels."""
-    mats = []
-    for heading, fov in zip(CAMERA_HEADINGS, CAMERA_FOVS):
-        a = math.radians(heading)
-        rot = torch.tensor(
-            [[math.sin(a), -math.cos(a), 0.0], [0.0, 0.0, -1.0], [math.cos(a), math.sin(a), 0.0]],
-            dtype=torch.float64,
-        )  # rows: camera x, y, z axes in the planning frame
-        f = 0.5 * width / math.tan(math.radians(fov) / 2)
-        k = torch.tensor([[f, 0, width / 2], [0, f, height / 2], [0, 0, 1]], dtype=torch.float64)
-        m = torch.eye(4, dtype=torch.float64)
-        m[:3, :3] = k @ rot
-        mats.append(m)
-    return torch.stack(mats).float()
+from uad.labels.rig import ring_camera_rig as camera_rig  # noqa: F401  (re-exported for the tests)
 
 
 def box_corners(x, y, z, l, w, h, yaw) -> torch.Tensor:
@@ -81,3 +58,37 @@ class RigDataset:
         if self.labeler is not None:
             sample.update(self.labeler(sample))
         return sample
+
+
+def rig_scene(boxes3d: torch.Tensor, height: int = 90, width: int = 160) -> dict:
+    """A sample whose gt_boxes_2d are the rig projections of `boxes3d` [M, 7] (every camera that sees a box)."""
+    lidar2img = camera_rig(height, width)
+    rows = []
+    for inst, box in enumerate(boxes3d.tolist()):
+        corners = box_corners(*box)
+        homo = torch.cat([corners, torch.ones(8, 1, dtype=corners.dtype)], dim=-1)
+        for cam in range(6):
+            p = homo @ lidar2img[cam].double().T  # (8, 4)
+            if not (p[:, 2] > 0.1).all():
+                continue
+            uv = p[:, :2] / p[:, 2:3]
+            lo = uv.min(0).values.clamp(min=0)
+            hi = torch.minimum(uv.max(0).values, torch.tensor([width, height], dtype=uv.dtype))
+            if (hi - lo > 1).all():
+                rows.append((torch.cat([lo, hi]).float(), cam, inst))
+    return {
+        "lidar2img": lidar2img[None],
+        "meta": {"token": "scene", "image_size": (height, width)},
+        "gt_boxes_3d": {
+            "boxes": boxes3d.float(),
+            "label": torch.zeros(len(boxes3d), dtype=torch.long),
+            "instance": torch.arange(len(boxes3d)),
+        },
+        "gt_boxes_2d": {
+            "boxes": torch.stack([r[0] for r in rows]),
+            "cam": torch.tensor([r[1] for r in rows]),
+            "label": torch.zeros(len(rows), dtype=torch.long),
+            "visible": torch.ones(len(rows)),
+            "instance": torch.tensor([r[2] for r in rows]),
+        },
+    }

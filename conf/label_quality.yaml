@@ -1,0 +1,28 @@
+# Sector recall / precision of the pretext labels against visible GT objects:
+#   python scripts/label_quality.py [data=synthetic] [split=val] [limit=40]
+defaults:
+  - _self_
+  - data: synthetic
+  - detector@sources.gt2d: gt2d
+  - detector@sources.simulated: simulated
+  - paths: default
+  - hydra: default
+  - optional local: default
+
+task_name: label_quality
+run_name: ${hydra:runtime.choices.data}
+# the dataset is built without a labeler; the sources below are evaluated side by side
+labels: null
+split: val
+# number of samples (null = the whole split)
+limit: 40
+# label grid and partition (the synthetic experiment's model grid)
+bev_size: 50
+half_range: 51.2
+theta: 4
+pillar_heights: [-1.0, 0.0, 1.0, 2.0, 3.0]
+prompts: [vehicle, pedestrian, barrier]
+# confidence thresholds evaluated for sources with real scores (gt2d always scores 1.0)
+thresholds: [0.30, 0.35, 0.40]
+# a GT object counts as visible when one of its 2D boxes is visible by more than this fraction
+min_visible: 0.0

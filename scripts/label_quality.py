@@ -1,0 +1,80 @@
+"""Sector recall and precision of the pretext labels Y_obj on a split (DESIGN.md §5; issue #3).
+
+    python scripts/label_quality.py data=synthetic split=val limit=40
+
+For every source in `sources` (gt2d, simulated) and every confidence threshold (gt2d once: its
+scores are 1), with and without the rule filter, it builds M and Y_obj through `PretextLabeler`
+and compares Y_obj with the sectors reached by visible GT objects in the BEV range
+(`uad.labels.quality`). Prints a Markdown table.
+"""
+
+from __future__ import annotations
+
+import time
+
+import hydra
+from hydra.utils import instantiate
+from omegaconf import DictConfig
+from rich.progress import track
+
+from uad.geometry import BevGrid, SectorPartition
+from uad.labels import PretextLabeler, sector_labels
+from uad.labels.quality import SectorCounts, gt_sectors
+
+
+def run(cfg: DictConfig) -> str:
+    dataset = instantiate(cfg.data.dataset)(split=cfg.split, labeler=None)
+    partition = SectorPartition(BevGrid(int(cfg.bev_size), float(cfg.half_range)), float(cfg.theta))
+    labelers = {}
+    for name, node in cfg.sources.items():
+        source = instantiate(node)
+        thresholds = [None] if name == "gt2d" else list(cfg.thresholds)
+        for threshold in thresholds:
+            for rule in (True, False):
+                labelers[(name, threshold, rule)] = PretextLabeler(
+                    source,
+                    conf_threshold=threshold,
+                    prompts=list(cfg.prompts),
+                    rule_filter=rule,
+                    bev_size=cfg.bev_size,
+                    half_range=cfg.half_range,
+                    pillar_heights=list(cfg.pillar_heights),
+                )
+    counts = {key: SectorCounts() for key in labelers}
+    rois = dict.fromkeys(labelers, 0)
+    total = len(dataset) if cfg.limit is None else min(int(cfg.limit), len(dataset))
+    start, positives = time.perf_counter(), 0
+    for index in track(range(total), description=f"{cfg.split}: label quality"):
+        sample = dataset[index]
+        target = gt_sectors(sample, partition, float(cfg.min_visible))
+        positives += int(target.sum())
+        for key, labeler in labelers.items():
+            out = labeler(sample)
+            rois[key] += len(out["rois"]["score"])
+            counts[key].add(sector_labels(out["bev_mask"], partition) > 0, target)
+    lines = [
+        f"Label quality, {cfg.split} split, {total} samples, BEV {cfg.bev_size}x{cfg.bev_size} "
+        f"(R = {cfg.half_range} m), theta = {cfg.theta} deg, {positives / max(total, 1):.1f} GT-positive "
+        f"sectors per sample ({time.perf_counter() - start:.0f} s)",
+        "",
+        "| source | conf. thresh | rule filter | ROIs / sample | sector recall | sector precision | precision (+-1 sector) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for (name, threshold, rule), c in counts.items():
+        thresh = "-" if threshold is None else f"{threshold:.2f}"
+        lines.append(
+            f"| {name} | {thresh} | {'yes' if rule else 'no'} | {rois[(name, threshold, rule)] / max(total, 1):.1f} "
+            f"| {c.recall:.3f} | {c.precision:.3f} | {c.precision_tolerant:.3f} |"
+        )
+    table = "\n".join(lines)
+    print(table)
+    return table
+
+
+@hydra.main(version_base="1.3", config_path="../conf", config_name="label_quality")
+def main(cfg: DictConfig) -> None:
+    run(cfg)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,1 @@
+"""Benchmarks: scripts that print Markdown tables (never asserted in tests)."""
