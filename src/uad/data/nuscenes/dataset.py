@@ -111,6 +111,14 @@ class NuScenesDataset(torch.utils.data.Dataset):
                     f"nuScenes: index {path} was built without the map expansion of {needed}; rebuild it"
                 )
 
+    def locate(self, scene: str, frame: int) -> int:
+        """Dataset position of keyframe `frame` of scene `scene` (for previews and tests)."""
+        names = self.index["scene_name"][self.index["scene"][self.keyframes]]
+        hits = np.flatnonzero((names == scene) & (self.index["frame"][self.keyframes] == frame))
+        if len(hits) == 0:
+            raise KeyError(f"nuScenes: no keyframe {frame} of scene {scene!r} in split {self.split!r}")
+        return int(hits[0])
+
     def __len__(self) -> int:
         return len(self.keyframes)
 

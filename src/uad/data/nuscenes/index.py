@@ -73,6 +73,7 @@ def build_index(
         )
     reader = EgoStatusReader(can_bus_root or root, require=require_can_bus)
 
+    walk_start = time.perf_counter()
     frames, boxes, status, from_can, scene_start = [], [], [], [], [0]
     for scene_id, scene in enumerate(tqdm(scenes, desc="nuScenes index", disable=not progress)):
         records = [
@@ -91,6 +92,7 @@ def build_index(
         status.append(scene_status)
         from_can.append(scene_can)
         scene_start.append(scene_start[-1] + len(records))
+    walk_s = time.perf_counter() - walk_start
     from_can = np.concatenate(from_can)
     no_can = sorted({scenes[f["scene"]]["name"] for f, c in zip(frames, from_can) if not c})
     if no_can and reader.dir_found:
@@ -119,6 +121,7 @@ def build_index(
     }
     for key in ("center", "size", "rotation", "label", "instance", "visible"):
         index[f"box_{key}"] = np.concatenate([b[key] for b in boxes])
+    map_start = time.perf_counter()
     index.update(extract_road_rings(root, map_locations))
     meta = {
         "version": version,
@@ -128,6 +131,8 @@ def build_index(
         "keyframes": len(frames),
         "boxes": int(sum(box_counts)),
         "table_load_s": round(load_s, 3),
+        "keyframe_walk_s": round(walk_s, 3),
+        "map_s": round(time.perf_counter() - map_start, 3),
         "build_s": round(time.perf_counter() - start, 3),
     }
     index["meta_json"] = np.array(json.dumps(meta))
