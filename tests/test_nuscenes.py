@@ -6,7 +6,10 @@ motion), not from the code under test.
 
 from __future__ import annotations
 
+import importlib.util
 import math
+import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,6 +23,7 @@ from uad.geometry import LEFT, RIGHT, STRAIGHT
 from uad.labels import GT2DBoxes, PretextLabeler
 
 SIZE = (45, 80)  # half the fixture's 90 x 160 images
+REPO = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
@@ -199,3 +203,20 @@ def test_batch_matches_the_contract_and_the_synthetic_source(nuscenes_root):
             assert town[key].dtype == value.dtype and town[key].dim() == value.dim(), key
         elif key != "meta":
             assert {f: v.dtype for f, v in town[key].items()} == {f: v.dtype for f, v in value.items()}, key
+
+
+def test_prepare_script_writes_the_index_atomically_and_prints_timings(nuscenes_root, tmp_path, capsys):
+    spec = importlib.util.spec_from_file_location(
+        "prepare_nuscenes", REPO / "scripts" / "prepare_nuscenes.py"
+    )
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    out = tmp_path / "index" / "mini.npz"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        script.main(["--root", str(nuscenes_root), "--version", "v1.0-mini", "--out", str(out), "--quiet"])
+    printed = capsys.readouterr().out
+    assert f"wrote {out}" in printed and "22 keyframes" in printed and "ms each" in printed
+    assert [p.name for p in out.parent.iterdir()] == ["mini.npz"]  # no temporary file left behind
+    ds = NuScenesDataset(nuscenes_root, "v1.0-mini", "val", image_size=SIZE, index_path=str(out))
+    assert len(ds) == 6

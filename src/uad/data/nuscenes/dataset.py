@@ -26,7 +26,7 @@ from uad.data.nuscenes.errors import (
 )
 from uad.data.nuscenes.images import lidar2img, load_images
 from uad.data.nuscenes.index import build_index as build_index_arrays
-from uad.data.nuscenes.index_io import default_index_path, load_index, save_index
+from uad.data.nuscenes.index_io import default_index_path, load_index, save_index, table_signature
 from uad.data.nuscenes.map_boundary import RoadBoundary
 from uad.data.nuscenes.splits import split_scenes
 from uad.data.nuscenes.targets import ego_motion, future_trajectory, gt_boxes, occupancy, queue_frames
@@ -179,7 +179,8 @@ class NuScenesDataset(torch.utils.data.Dataset):
 
 def _load_shared(path: Path, root: Path, version: str) -> dict:
     stat = path.stat()
-    key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+    tables = tuple(table_signature(root, version).values())  # a table edit re-runs the staleness check
+    key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size, tables)
     if key not in _LOADED:
         _LOADED.clear()
         _LOADED[key] = load_index(path, root, version)
