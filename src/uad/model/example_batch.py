@@ -92,3 +92,25 @@ def example_batch(
             for _ in range(batch_size)
         ],
     }
+
+
+def toy_config(**overrides) -> dict:
+    """A seconds-fast model config for tests (ResNet-18, 64x112 input, 20x20 BEV, C=32, K=90)."""
+    cfg = {
+        "bev_size": 20,
+        "half_range": 51.2,
+        "channels": 32,
+        "theta": 4.0,
+        "image_size": [64, 112],
+        "backbone": {"name": "resnet18", "frozen_stages": -1, "norm_eval": False},
+        "encoder": {"layers": 1, "heads": 2, "points": 1, "temporal_points": 2, "ffn_dim": 64},
+        "perception": {"heads": 2, "ffn_dim": 64},
+        "decoder": {"heads": 2},
+        "planner": {"heads": 2},
+    }
+    for key, value in overrides.items():
+        if isinstance(value, dict):
+            cfg[key] = {**cfg.get(key, {}), **value}
+        else:
+            cfg[key] = value
+    return cfg
