@@ -108,7 +108,7 @@ def test_masked_steps_noavg_counts_all_samples_temavg_drops_partial_futures():
     l2 = l2_per_step(pred, gt, mask)
     assert l2[1].tolist() == [1, 2, 3, 4, 0, 0]
     occ = empty_occ(2)
-    occ[1, 1, *cell(2.0, 4.0)] = True  # sample 1 hits something at step 2 (a valid step)
+    occ[(1, 1, *cell(2.0, 4.0))] = True  # sample 1 hits something at step 2 (a valid step)
     cols = collisions_uniad(pred, gt, occ)
     assert cols["box"][1, 1]
     noavg = aggregate(l2, cols, mask, "uniad")
@@ -257,3 +257,28 @@ def test_bad_inputs_name_the_key():
         aggregate(
             torch.zeros(1, 4), collisions_uniad(short, short, empty_occ()[:, :4]), torch.ones(1, 4), "uniad"
         )
+
+
+def test_occupancy_from_boxes_selects_metric_classes():
+    from uad.classes import class_index
+    from uad.metrics import boundary_from_polygons, occupancy_from_boxes
+
+    car = torch.tensor([[0.0, 8.0, 0.0, 4.0, 2.0, 1.5, math.pi / 2]])  # heading forward: 2 m wide in x
+    ped = torch.tensor([[5.0, 5.0, 0.0, 0.6, 0.6, 1.7, 0.0]])
+    boxes = [torch.cat([car, ped]), None] + [torch.zeros(0, 7)] * 4
+    labels = [torch.tensor([class_index("car"), class_index("pedestrian")]), None] + [
+        torch.zeros(0, dtype=torch.long)
+    ] * 4
+    occ = occupancy_from_boxes(boxes, labels)
+    assert occ.shape == (6, 200, 200) and occ[1:].sum() == 0
+    assert occ[0].sum() == 4 * 8  # 2 m x 4 m at 0.5 m: 4 columns, 8 rows
+    assert occ[0, 115, 99] and not occ[(0, *cell(5.0, 5.0))]
+    both = occupancy_from_boxes(boxes, labels, classes="vehicle+pedestrian")
+    assert both[(0, *cell(5.0, 5.0))]
+    with pytest.raises(ValueError, match="labels must index CLASSES"):
+        occupancy_from_boxes([car], [torch.tensor([42])])
+    square = [torch.tensor([[-10.0, -10.0], [10.0, -10.0], [10.0, 10.0], [-10.0, 10.0]])]
+    outline = boundary_from_polygons(square)
+    edges = outline[500].nonzero().flatten().tolist()  # PIL fills to within one 0.1 m cell of x = +-10 m
+    assert outline.shape == (1000, 1000) and len(edges) == 2
+    assert abs(edges[0] - 399.5) <= 1 and abs(edges[1] - 599.5) <= 1
