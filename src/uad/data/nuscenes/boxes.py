@@ -17,6 +17,16 @@ _EDGES = np.array(
 )
 
 
+def rigid_inverse(transform: np.ndarray) -> np.ndarray:
+    """Inverse of rigid transforms [..., 4, 4] (R^T, -R^T t): exact and cheaper than a general inverse."""
+    out = np.zeros_like(transform)
+    rot_t = np.swapaxes(transform[..., :3, :3], -1, -2)
+    out[..., :3, :3] = rot_t
+    out[..., :3, 3] = -(rot_t @ transform[..., :3, 3:4])[..., 0]
+    out[..., 3, 3] = 1.0
+    return out
+
+
 def quaternion_matrices(q: np.ndarray) -> np.ndarray:
     """Rotation matrices [M, 3, 3] of unit quaternions [M, 4] (w, x, y, z)."""
     q = q / np.linalg.norm(q, axis=1, keepdims=True)

@@ -90,7 +90,7 @@ class NuScenesDataset(torch.utils.data.Dataset):
             )
         self.boundary = RoadBoundary(self.index)
         check_image(
-            self.root / str(self.index["cam_file"][self.keyframes[0], 0])
+            self.root / self.index["cam_file"][self.keyframes[0], 0].decode()
         )  # fail fast, not in a worker
 
     def _check_index(self, path: Path, can_root: Path, require_can_bus: bool, require_map: bool) -> None:
@@ -127,11 +127,11 @@ class NuScenesDataset(torch.utils.data.Dataset):
         k = int(self.keyframes[i])
         scene = int(ix["scene"][k])
         first, end = int(ix["scene_start"][scene]), int(ix["scene_start"][scene + 1])
-        token = str(ix["token"][k])
+        token = ix["token"][k].decode()
         frames = queue_frames(k, first, self.queue_length)
         loaded: dict[int, torch.Tensor] = {}
         for f in dict.fromkeys(frames):
-            loaded[f] = load_images([self.root / str(p) for p in ix["cam_file"][f]], self.image_size)
+            loaded[f] = load_images([self.root / p.decode() for p in ix["cam_file"][f]], self.image_size)
         projections = np.stack(
             [
                 lidar2img(ix["cam_intrinsic"][f], ix["cam_from_lidar"][f], ix["cam_size"][f], self.image_size)
@@ -168,7 +168,7 @@ class NuScenesDataset(torch.utils.data.Dataset):
                 "location": location,
                 "image_size": self.image_size,
                 "camera_names": CAMERA_NAMES,
-                "image_files": [str(p) for p in ix["cam_file"][k]],
+                "image_files": [p.decode() for p in ix["cam_file"][k]],
                 "ego_status_can_bus": bool(ix["ego_status_can_bus"][k]),
             },
         }

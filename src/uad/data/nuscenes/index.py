@@ -29,6 +29,7 @@ from tqdm import tqdm
 
 from uad.classes import CLASSES
 from uad.data.batch import CAMERA_NAMES
+from uad.data.nuscenes.boxes import rigid_inverse
 from uad.data.nuscenes.canbus import EgoStatusReader
 from uad.data.nuscenes.errors import (
     NuScenesDataError,
@@ -103,12 +104,12 @@ def build_index(
         )
     box_counts = [len(b["label"]) for b in boxes]
     index = {
-        "token": np.array([f["token"] for f in frames], dtype=str),
+        "token": np.array([f["token"] for f in frames], dtype=np.bytes_),  # ASCII: 1 byte per char
         "scene": np.array([f["scene"] for f in frames], dtype=np.int64),
         "frame": np.array([f["frame"] for f in frames], dtype=np.int64),
         "timestamp": np.array([f["timestamp_us"] * 1e-6 for f in frames], dtype=np.float64),
         "lidar2global": np.stack([f["lidar2global"] for f in frames]),
-        "cam_file": np.array([f["cam_file"] for f in frames], dtype=str),
+        "cam_file": np.array([f["cam_file"] for f in frames], dtype=np.bytes_),
         "cam_size": np.array([f["cam_size"] for f in frames], dtype=np.int64),
         "cam_intrinsic": np.stack([f["cam_intrinsic"] for f in frames]),
         "cam_from_lidar": np.stack([f["cam_from_lidar"] for f in frames]),
@@ -186,7 +187,7 @@ def _keyframe(nusc, token: str, scene_id: int, frame: int) -> dict:
         _check_calibration(token, cam, calib)
         intrinsic = np.asarray(calib["camera_intrinsic"], dtype=np.float64)
         cam2global = _pose(nusc.get("ego_pose", data["ego_pose_token"])) @ _pose(calib)
-        cam_from_lidar = np.linalg.inv(cam2global) @ lidar2global
+        cam_from_lidar = rigid_inverse(cam2global) @ lidar2global
         if not np.isfinite(cam_from_lidar).all():
             raise NuScenesDataError(
                 f"nuScenes: sample {token} camera {cam}: non-finite ego_pose {data['ego_pose_token']} "

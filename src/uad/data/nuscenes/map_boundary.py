@@ -14,6 +14,7 @@ import numpy as np
 import torch
 
 from uad.data.batch import BOUNDARY_SIZE
+from uad.data.nuscenes.boxes import rigid_inverse
 from uad.geometry import BevGrid, boundary_outline, rasterize_polygons
 
 ROAD_LAYERS = ("road_segment", "lane")
@@ -80,7 +81,7 @@ class RoadBoundary:
             & (self.bounds[:, 1] <= cy + reach)
             & (self.bounds[:, 3] >= cy - reach)
         )
-        global2plan = np.linalg.inv(lidar2global)
+        global2plan = rigid_inverse(lidar2global)
         rings = {}
         for r in np.flatnonzero(near):
             xy = self.xy[self.start[r] : self.start[r + 1]]

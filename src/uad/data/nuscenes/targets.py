@@ -11,7 +11,7 @@ import numpy as np
 import torch
 
 from uad.data.batch import NUM_FUTURE_STEPS, OCCUPANCY_SIZE
-from uad.data.nuscenes.boxes import box_corners, boxes_in_plan, footprints, project_boxes
+from uad.data.nuscenes.boxes import box_corners, boxes_in_plan, footprints, project_boxes, rigid_inverse
 from uad.geometry import metric_grid, rasterize_boxes
 
 
@@ -22,14 +22,14 @@ def queue_frames(k: int, scene_first: int, queue_length: int) -> list[int]:
 
 def ego_motion(lidar2global: np.ndarray, frames: list[int], k: int) -> np.ndarray:
     """[Q, 4, 4]: frame q's planning frame -> the current one."""
-    return np.linalg.inv(lidar2global[k])[None] @ lidar2global[frames]
+    return rigid_inverse(lidar2global[k])[None] @ lidar2global[frames]
 
 
 def future_trajectory(lidar2global: np.ndarray, k: int, scene_end: int) -> tuple[np.ndarray, np.ndarray]:
     """(gt_traj [T, 2], mask [T]) of the next T keyframes' LiDAR origins in the current frame."""
     traj = np.zeros((NUM_FUTURE_STEPS, 2))
     mask = np.zeros(NUM_FUTURE_STEPS)
-    global2plan = np.linalg.inv(lidar2global[k])
+    global2plan = rigid_inverse(lidar2global[k])
     for t in range(NUM_FUTURE_STEPS):
         f = k + 1 + t
         if f < scene_end:
@@ -53,7 +53,7 @@ def occupancy(index: dict, k: int, mask: np.ndarray, metric_mask: np.ndarray) ->
     """bool [T, 200, 200]: metric-class footprints of future keyframe t in the current frame."""
     grid = metric_grid()
     occ = torch.zeros(NUM_FUTURE_STEPS, OCCUPANCY_SIZE, OCCUPANCY_SIZE, dtype=torch.bool)
-    global2plan = np.linalg.inv(index["lidar2global"][k])
+    global2plan = rigid_inverse(index["lidar2global"][k])
     for t in np.flatnonzero(mask):
         boxes7, _, _ = frame_boxes(index, k + 1 + t, global2plan, metric_mask)
         occ[t] = rasterize_boxes(footprints(boxes7), grid)
@@ -62,7 +62,7 @@ def occupancy(index: dict, k: int, mask: np.ndarray, metric_mask: np.ndarray) ->
 
 def gt_boxes(index: dict, k: int, lidar2img_now: np.ndarray, image_size) -> tuple[dict, dict]:
     """(gt_boxes_3d, gt_boxes_2d) of keyframe k per the COMMON contract."""
-    boxes7, rot, rows = frame_boxes(index, k, np.linalg.inv(index["lidar2global"][k]))
+    boxes7, rot, rows = frame_boxes(index, k, rigid_inverse(index["lidar2global"][k]))
     label = torch.from_numpy(index["box_label"][rows]).long()
     instance = torch.from_numpy(index["box_instance"][rows]).long()
     boxes_3d = {
