@@ -23,8 +23,9 @@ def fit_baseline(datamodule):
     from uad.metrics import MeanTrajectoryBaseline
 
     dataset = datamodule.dataset(split=datamodule.train_split, labeler=None)
-    traj, mask, command = dataset.trajectory_targets()
-    return MeanTrajectoryBaseline.fit(traj, mask, command)
+    traj, mask, command = dataset.trajectory_targets()  # (S, T, 2), (S, T), (S,)
+    targets = {"gt_traj": traj, "gt_traj_mask": mask, "command": command}
+    return MeanTrajectoryBaseline(num_steps=traj.shape[1]).fit([targets])
 
 
 def run_evaluation(
@@ -54,15 +55,29 @@ def _strip(logged: dict, prefix: str) -> dict:
 @rank_zero_only
 def write_report(rows: dict, output_dir: str | Path, title: str, objectness_curves=None) -> str:
     """metrics.json + tables.md (+ the objectness PR/ROC figure) in output_dir; returns the Markdown."""
-    from uad.metrics.tables import format_report
 
     output_dir = Path(output_dir)
     output_dir.mkdir(parents=True, exist_ok=True)
     (output_dir / "metrics.json").write_text(json.dumps(rows, indent=2, sort_keys=True))
-    markdown = format_report(rows, title=title)
+    markdown = format_report(rows, title)
     (output_dir / "tables.md").write_text(markdown)
     if objectness_curves is not None:
-        from uad.metrics.objectness import plot_curves
+        from uad.metrics import plot_objectness_curves
 
-        plot_curves(objectness_curves, output_dir / "objectness_pr_roc.png")
+        plot_objectness_curves(objectness_curves, output_dir / "objectness_pr_roc.png", rows[MODEL_ROW])
     return markdown
+
+
+def format_report(rows: dict, title: str) -> str:
+    """The paper-layout tables of every protocol, the per-command table, and the objectness scores."""
+    from uad.metrics.tables import command_table, protocol_tables
+
+    model = rows[MODEL_ROW]
+    objectness = [f"| {k} | {v:.4f} |" for k, v in sorted(model.items()) if "objectness/" in k]
+    parts = [f"## {title}\n", protocol_tables(rows), "### Per command (NoAvg)\n", command_table(rows)]
+    if objectness:
+        parts += [
+            "### Angular objectness (P_a vs Y_obj)\n",
+            "| metric | value |\n|:---|---:|\n" + "\n".join(objectness) + "\n",
+        ]
+    return "\n".join(parts)
