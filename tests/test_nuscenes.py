@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import importlib.util
 import math
+import subprocess
+import sys
 import warnings
 from pathlib import Path
 
@@ -220,3 +222,48 @@ def test_prepare_script_writes_the_index_atomically_and_prints_timings(nuscenes_
     assert [p.name for p in out.parent.iterdir()] == ["mini.npz"]  # no temporary file left behind
     ds = NuScenesDataset(nuscenes_root, "v1.0-mini", "val", image_size=SIZE, index_path=str(out))
     assert len(ds) == 6
+
+
+def compose_nuscenes(root, *overrides):
+    from hydra import compose, initialize_config_dir
+
+    with initialize_config_dir(config_dir=str(REPO / "conf"), version_base="1.3"):
+        return compose(
+            "train",
+            overrides=[
+                "data=nuscenes",
+                f"data.dataset.root={root}",
+                "data.dataset.version=v1.0-mini",
+                *overrides,
+            ],
+        )
+
+
+def test_data_config_builds_every_split_with_the_labeler(nuscenes_root):
+    from hydra.utils import instantiate
+
+    cfg = compose_nuscenes(nuscenes_root, "detector=gt2d")
+    factory, labeler = instantiate(cfg.data.dataset), instantiate(cfg.data.labeler)
+    sizes = {split: len(factory(split=split, labeler=labeler)) for split in ("train", "val", "test")}
+    assert sizes == {"train": 16, "val": 6, "test": 6}  # mini: test reads mini_val
+    sample = factory(split="train", labeler=labeler)[0]
+    assert list(sample["images"].shape[-2:]) == list(cfg.model.image_size)  # data follows the model size
+    assert sample["bev_mask"].shape == (cfg.model.bev_size, cfg.model.bev_size) and sample["bev_mask"].any()
+
+
+@pytest.mark.slow
+def test_train_fast_dev_run_on_the_fixture(nuscenes_root, tmp_path):
+    pytest.importorskip("uad.data.datamodule", reason="UADDataModule (synthetic-town issue) not merged yet")
+    command = [
+        sys.executable,
+        str(REPO / "train.py"),
+        "data=nuscenes",
+        f"data.dataset.root={nuscenes_root}",
+        "data.dataset.version=v1.0-mini",
+        "detector=gt2d",
+        "debug=fast_dev_run",
+        "trainer=cpu",
+        f"hydra.run.dir={tmp_path / 'run'}",
+    ]
+    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-4000:]
