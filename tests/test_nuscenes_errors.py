@@ -37,7 +37,7 @@ def edit_table(root, name, change):
 
 
 def test_missing_root_names_path_option_and_synthetic(tmp_path):
-    with pytest.raises(NuScenesDataError) as err:
+    with pytest.raises(FileNotFoundError) as err:
         NuScenesDataset(tmp_path / "nowhere", V, "train")
     assert str(tmp_path / "nowhere") in str(err.value)
     assert "data.dataset.root" in str(err.value) and "data=synthetic" in str(err.value)
@@ -116,7 +116,7 @@ def test_missing_and_corrupt_images_are_named(root):
     with pytest.raises(NuScenesDataError, match=rf"camera image.*{files[3]}.*samples/"):
         ds[ds.locate("scene-0061", 4)]
     (root / files[3]).write_bytes(b"not a jpeg")
-    with pytest.raises(ValueError, match=rf"{files[3]} failed to decode"):
+    with pytest.raises(NuScenesDataError, match=rf"{files[3]} failed to decode"):
         ds[ds.locate("scene-0061", 4)]
 
 

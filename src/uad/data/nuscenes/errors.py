@@ -27,12 +27,16 @@ TABLES = (
 SYNTHETIC_HINT = "or train without nuScenes on the built-in synthetic town: data=synthetic"
 
 
-class NuScenesDataError(FileNotFoundError):
-    """A part of the nuScenes install is missing or unusable; the message says which and how to fix it."""
+class NuScenesDataError(ValueError):
+    """A part of the nuScenes install is unusable; the message names it and how to fix it."""
 
 
-def missing(what: str, path: str | os.PathLike, fix: str) -> NuScenesDataError:
-    return NuScenesDataError(f"nuScenes: {what} not found: {path}; {fix}; {SYNTHETIC_HINT}")
+class NuScenesMissingError(NuScenesDataError, FileNotFoundError):
+    """A part of the nuScenes install is missing (also a FileNotFoundError)."""
+
+
+def missing(what: str, path: str | os.PathLike, fix: str) -> NuScenesMissingError:
+    return NuScenesMissingError(f"nuScenes: {what} not found: {path}; {fix}; {SYNTHETIC_HINT}")
 
 
 def check_layout(root: str | os.PathLike, version: str) -> Path:
@@ -111,8 +115,8 @@ def check_image(path: Path) -> None:
         )
 
 
-def index_missing(path: Path, root: Path, version: str) -> NuScenesDataError:
-    return NuScenesDataError(
+def index_missing(path: Path, root: Path, version: str) -> NuScenesMissingError:
+    return NuScenesMissingError(
         f"nuScenes: compact index not found: {path}; build it once with "
         f"`python scripts/prepare_nuscenes.py --root {root} --version {version} --out {path}` "
         f"(or set data.dataset.build_index=true to build it now); {SYNTHETIC_HINT}"

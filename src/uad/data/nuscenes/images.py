@@ -15,7 +15,7 @@ import torch
 from PIL import Image
 
 from uad.data.batch import normalize_images
-from uad.data.nuscenes.errors import SYNTHETIC_HINT, check_image
+from uad.data.nuscenes.errors import SYNTHETIC_HINT, NuScenesDataError, check_image
 
 
 def load_images(paths: list[Path], image_size: tuple[int, int]) -> torch.Tensor:
@@ -29,7 +29,7 @@ def load_images(paths: list[Path], image_size: tuple[int, int]) -> torch.Tensor:
                 image.draft("RGB", (width, height))
                 rgb = image.convert("RGB").resize((width, height), Image.BILINEAR)
         except (OSError, ValueError, SyntaxError) as err:
-            raise ValueError(
+            raise NuScenesDataError(
                 f"nuScenes: camera image {path} failed to decode ({err}); re-extract it from the samples "
                 f"archive; {SYNTHETIC_HINT}"
             ) from err
