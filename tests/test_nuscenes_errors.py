@@ -155,6 +155,8 @@ def test_unknown_and_empty_splits(root):
 def test_bad_options_are_named(root):
     with pytest.raises(ValueError, match=r"image_size must be \[H, W\]"):
         NuScenesDataset(root, V, "train", image_size=[90])
+    with pytest.raises(ValueError, match=r"data\.dataset\.image_size"):
+        NuScenesDataset(root, V, "train", image_size=None)
     with pytest.raises(ValueError, match="queue_length"):
         NuScenesDataset(root, V, "train", queue_length=0)
     with pytest.raises(ValueError, match="metric class selection"):

@@ -54,8 +54,11 @@ class NuScenesDataset(torch.utils.data.Dataset):
         can_bus_root: str | None = None,
         split_map: dict | None = None,
     ):
-        if len(image_size) != 2 or min(int(v) for v in image_size) <= 0:
-            raise ValueError(f"nuScenes: image_size must be [H, W] of positive ints, got {image_size}")
+        if image_size is None or len(image_size) != 2 or min(int(v) for v in image_size) <= 0:
+            raise ValueError(
+                f"nuScenes: image_size must be [H, W] of positive ints, got {image_size} "
+                "(set data.dataset.image_size when model.image_size is null)"
+            )
         if int(queue_length) < 1:
             raise ValueError(f"nuScenes: queue_length must be >= 1, got {queue_length}")
         self.root = check_layout(root, version)
