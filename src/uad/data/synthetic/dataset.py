@@ -1,0 +1,284 @@
+"""`SyntheticTownDataset`: the embedded default data source (DESIGN.md §4.1), one sample per keyframe.
+
+Index i is (scene i // 40, keyframe i % 40) of the split; a sample is a pure function of (split seed,
+scene, keyframe). Scenes are simulated on first use and kept per process (each DataLoader worker has
+its own cache, nothing large is pickled to workers); pixels are rendered on demand, optionally cached
+on disk. With a `labeler` the sample also gets `rois` and `bev_mask` (computed after everything else).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import OrderedDict
+from collections.abc import Mapping
+from contextlib import contextmanager
+
+import numpy as np
+import torch
+from torch.utils.data import Dataset
+
+from uad.classes import CLASSES, METRIC_CLASSES
+from uad.data import batch as contract
+from uad.data.synthetic import targets
+from uad.data.synthetic.cache import SampleCache
+from uad.data.synthetic.projection import box_corners, image_rects
+from uad.data.synthetic.render import (
+    BARRIER,
+    BUILDING,
+    CONE,
+    PEDESTRIAN,
+    PLAIN,
+    VEHICLE,
+    FrameScene,
+    Renderer,
+)
+from uad.data.synthetic.rig import CameraRig
+from uad.data.synthetic.simulation import KEYFRAMES, REASONS, Scene, simulate_scene
+from uad.geometry import command_from_trajectory
+
+DEFAULT_SCENES = {"train": 48, "val": 8, "test": 8}
+DEFAULT_SEEDS = {"train": 1001, "val": 2002, "test": 3003}
+STYLES = {
+    "pedestrian": PEDESTRIAN,
+    "barrier": BARRIER,
+    "traffic_cone": CONE,
+    "motorcycle": PLAIN,
+    "bicycle": PLAIN,
+}
+CLASS_STYLE = np.array([STYLES.get(name, VEHICLE) for name in CLASSES])
+BUILDING_RANGE = 250.0
+
+
+@contextmanager
+def single_thread():
+    """Run torch single-threaded: the renderer's small elementwise ops lose badly to thread contention
+    on a shared CPU (DataLoader workers are single-threaded already)."""
+    threads = torch.get_num_threads()
+    if threads != 1:
+        torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        if threads != 1:
+            torch.set_num_threads(threads)
+
+
+class SyntheticTownDataset(Dataset):
+    def __init__(
+        self,
+        split: str = "train",
+        labeler=None,
+        image_size=(128, 224),
+        queue_length: int = 2,
+        num_scenes: Mapping | None = None,
+        seeds: Mapping | None = None,
+        occupancy_classes: str = "vehicle",
+        cache_dir: str | None = None,
+        box_range: float = 60.0,
+        render_range: float = 100.0,
+        scene_cache: int = 64,
+    ):
+        num_scenes = dict(DEFAULT_SCENES if num_scenes is None else num_scenes)
+        seeds = dict(DEFAULT_SEEDS if seeds is None else seeds)
+        if split not in num_scenes or split not in seeds:
+            raise ValueError(
+                f"synthetic town: unknown split {split!r}; num_scenes has {sorted(num_scenes)}, seeds has {sorted(seeds)}"
+            )
+        if len(set(seeds.values())) != len(seeds):
+            raise ValueError(
+                f"synthetic town: seeds must differ between splits (disjoint scenes), got {seeds}"
+            )
+        if int(num_scenes[split]) <= 0:
+            raise ValueError(f"synthetic town: num_scenes.{split} must be > 0, got {num_scenes[split]}")
+        if int(queue_length) < 1:
+            raise ValueError(f"synthetic town: queue_length must be >= 1, got {queue_length}")
+        if occupancy_classes not in METRIC_CLASSES:
+            raise ValueError(
+                f"synthetic town: occupancy_classes must be one of {list(METRIC_CLASSES)}, got {occupancy_classes!r}"
+            )
+        if not 0 < box_range <= render_range:
+            raise ValueError(
+                f"synthetic town: need 0 < box_range <= render_range, got {box_range}, {render_range}"
+            )
+        if len(image_size) != 2:
+            raise ValueError(f"synthetic town: image_size must be [H, W], got {list(image_size)}")
+        self.split, self.labeler = split, labeler
+        self.image_size = (int(image_size[0]), int(image_size[1]))
+        self.queue_length, self.num_scenes, self.seed = (
+            int(queue_length),
+            int(num_scenes[split]),
+            int(seeds[split]),
+        )
+        self.occupancy_classes, self.box_range, self.render_range = (
+            occupancy_classes,
+            float(box_range),
+            float(render_range),
+        )
+        self.rig = CameraRig(self.image_size)
+        self.lidar2img = torch.from_numpy(self.rig.lidar2img()).float()
+        tag = f"{split}-{self.seed}-{self.image_size[0]}x{self.image_size[1]}-q{self.queue_length}-{occupancy_classes}-r{box_range:g}"
+        self.cache = SampleCache(cache_dir, tag) if cache_dir else None
+        self.scene_cache = int(scene_cache)
+        self._scenes: OrderedDict = OrderedDict()
+        self._renderer = None
+        self.timings = {
+            "simulate": 0.0,
+            "render": 0.0,
+            "targets": 0.0,
+            "labels": 0.0,
+            "total": 0.0,
+            "samples": 0,
+        }
+
+    def __len__(self) -> int:
+        return self.num_scenes * KEYFRAMES
+
+    def __getstate__(self):  # workers rebuild scenes themselves instead of unpickling them
+        state = dict(self.__dict__)
+        state["_scenes"], state["_renderer"] = OrderedDict(), None
+        return state
+
+    def scene(self, index: int) -> Scene:
+        """The simulated scene `index` of this split (cached, least recently used dropped first)."""
+        if index in self._scenes:
+            self._scenes.move_to_end(index)
+            return self._scenes[index]
+        start = time.perf_counter()
+        scene = simulate_scene(self.seed, index, name=f"town-{self.split}-{index:04d}", keyframes=KEYFRAMES)
+        self.timings["simulate"] += time.perf_counter() - start
+        self._scenes[index] = scene
+        while len(self._scenes) > self.scene_cache:
+            self._scenes.popitem(last=False)
+        return scene
+
+    def locate(self, index: int) -> tuple[int, int]:
+        if not 0 <= index < len(self):
+            raise IndexError(f"synthetic town {self.split}: index {index} out of range [0, {len(self)})")
+        return divmod(int(index), KEYFRAMES)
+
+    def __getitem__(self, index: int) -> dict:
+        start = time.perf_counter()
+        scene_index, frame = self.locate(index)
+        token = f"town-{self.split}-{scene_index:04d}-{frame:02d}"
+        raw = self.cache.load(token) if self.cache else None
+        if raw is None:
+            with single_thread():
+                raw = self._build(scene_index, frame)
+            if self.cache:
+                self.cache.save(token, raw)
+        sample = {k: v for k, v in raw.items() if k != "rgb_u8"}
+        sample["images"] = contract.normalize_images(raw["rgb_u8"].float() / 255.0)
+        if self.labeler is not None:
+            t = time.perf_counter()
+            sample.update(self.labeler(sample))
+            self.timings["labels"] += time.perf_counter() - t
+        self.timings["total"] += time.perf_counter() - start
+        self.timings["samples"] += 1
+        return sample
+
+    def annotations(self, index: int, rasters: bool = False) -> dict:
+        """The simulation-only part of a sample (no pixels): trajectory, command, status, 3D boxes, meta;
+        with `rasters` also occupancy and the road boundary."""
+        return self._annotate(index, rasters)[0]
+
+    def _annotate(self, index: int, rasters: bool):
+        scene_index, frame = self.locate(index)
+        scene = self.scene(scene_index)
+        pose = targets.ego_pose(scene, frame)
+        traj, mask = targets.trajectory(scene, frame)
+        boxes = targets.actor_boxes(scene, frame, pose)
+        keep = targets.in_range(boxes, self.box_range)
+        frames = [max(frame - self.queue_length + 1 + q, 0) for q in range(self.queue_length)]
+        step = scene.keyframe_steps[frame]
+        out = {
+            "ego_motion": targets.ego_motion(scene, frames, frame),
+            "ego_status": targets.ego_status(scene, frame, contract.EGO_STATUS_FIELDS),
+            "command": command_from_trajectory(traj[None], mask[None])[0],
+            "gt_traj": traj,
+            "gt_traj_mask": mask,
+            "gt_boxes_3d": {
+                "boxes": torch.from_numpy(boxes[keep]).float(),
+                "label": torch.from_numpy(scene.labels[keep]).long(),
+                "instance": torch.from_numpy(keep).long(),
+            },
+            "meta": {
+                "token": f"town-{self.split}-{scene_index:04d}-{frame:02d}",
+                "scene": scene.name,
+                "frame": frame,
+                "timestamp": 0.5 * frame,
+                "split": self.split,
+                "image_size": self.image_size,
+                "camera_names": contract.CAMERA_NAMES,
+                "queue_frames": tuple(frames),
+                "ego_pose_world": pose,
+                "speed": float(scene.ego_status["speed"][step]),
+                "reason": REASONS[int(scene.ego_reason[step])],
+                "braking": bool(scene.ego_braking[step]),
+            },
+        }
+        if rasters:
+            out["occupancy"] = targets.occupancy(scene, frame, self.occupancy_classes)
+            out["drivable_boundary"] = targets.drivable_boundary(scene, frame)
+        return out, scene, frames, keep
+
+    def _build(self, scene_index: int, frame: int) -> dict:
+        self.scene(scene_index)  # simulate first, so that its time is not counted as targets
+        t0 = time.perf_counter()
+        sample, scene, frames, keep = self._annotate(scene_index * KEYFRAMES + frame, rasters=True)
+        t1 = time.perf_counter()
+        views, rows = [], []
+        for k in frames:
+            view, actor_rows = self.frame_scene(scene, k)
+            views.append(view)
+            rows.append(actor_rows)
+        if self._renderer is None:
+            self._renderer = Renderer(self.rig)
+        rendered = self._renderer.render(views)
+        t2 = time.perf_counter()
+        sample["rgb_u8"] = torch.round(rendered.rgb * 255.0).to(torch.uint8)
+        sample["lidar2img"] = self.lidar2img[None].repeat(self.queue_length, 1, 1, 1)
+        sample["gt_boxes_2d"] = self._boxes_2d(scene, keep, rows[-1], rendered, sample["gt_boxes_3d"])
+        self.timings["render"] += t2 - t1
+        self.timings["targets"] += (t1 - t0) + (time.perf_counter() - t2)
+        return sample
+
+    def frame_scene(self, scene: Scene, k: int) -> tuple[FrameScene, np.ndarray]:
+        """Boxes the renderer draws at keyframe k (actors in render range, then buildings) and the
+        actor id of each actor row."""
+        pose = targets.ego_pose(scene, k)
+        actors = targets.actor_boxes(scene, k, pose)
+        ids = targets.in_range(actors, self.render_range)
+        buildings = targets.building_boxes(scene, pose)
+        near = targets.in_range(buildings, BUILDING_RANGE)
+        boxes = np.concatenate([actors[ids], buildings[near]])
+        colours = np.concatenate([scene.colours[ids], scene.building_colours[near]])
+        styles = np.concatenate([CLASS_STYLE[scene.labels[ids]], np.full(len(near), BUILDING)])
+        return FrameScene(boxes, colours, styles, pose, scene.raster), ids
+
+    def _boxes_2d(self, scene, keep, actor_rows, rendered, boxes_3d) -> dict:
+        """GT 2D boxes of the current frame: every (camera, in-range actor) whose clipped projection
+        is in the image, with the visible fraction measured in the instance buffer."""
+        n_cam = len(self.rig.names)
+        corners = box_corners(boxes_3d["boxes"].double().numpy())
+        rect, in_view = image_rects(corners, self.rig.lidar2cam(), self.rig.intrinsics(), self.image_size)
+        row_of = {int(a): r for r, a in enumerate(actor_rows)}
+        rows = torch.tensor([row_of[int(a)] for a in keep], dtype=torch.long)
+        cover = (
+            rendered.coverage[-1][:, rows].double()
+            if len(rows)
+            else torch.zeros(n_cam, 0, dtype=torch.float64)
+        )
+        seen = (
+            rendered.visible[-1][:, rows].double()
+            if len(rows)
+            else torch.zeros(n_cam, 0, dtype=torch.float64)
+        )
+        visible = torch.where(cover > 0, seen / cover.clamp(min=1), torch.zeros_like(cover))
+        cam, m = np.nonzero(in_view)
+        return {
+            "boxes": torch.from_numpy(rect[cam, m]).float().reshape(-1, 4),
+            "cam": torch.from_numpy(cam).long(),
+            "label": boxes_3d["label"][m],
+            "visible": visible[cam, m].float(),
+            "instance": boxes_3d["instance"][m],
+        }
