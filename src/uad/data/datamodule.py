@@ -23,7 +23,7 @@ def seed_worker(worker_id: int) -> None:
     """DataLoader worker init: one thread per worker, global RNGs seeded from the worker's torch seed."""
     torch.set_num_threads(1)
     seed = torch.initial_seed() % 2**32
-    np.random.seed(seed)
+    np.random.seed(seed)  # noqa: NPY002 (seeds the legacy global RNG for libraries that read it)
     random.seed(seed)
 
 

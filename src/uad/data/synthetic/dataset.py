@@ -21,7 +21,6 @@ from uad.classes import CLASSES, METRIC_CLASSES
 from uad.data import batch as contract
 from uad.data.synthetic import targets
 from uad.data.synthetic.cache import SampleCache
-from uad.data.synthetic.projection import box_corners, image_rects
 from uad.data.synthetic.render import (
     BARRIER,
     BUILDING,
@@ -226,21 +225,21 @@ class SyntheticTownDataset(Dataset):
         t0 = time.perf_counter()
         sample, scene, frames, keep = self._annotate(scene_index * KEYFRAMES + frame, rasters=True)
         t1 = time.perf_counter()
-        views, rows = [], []
-        for k in frames:
-            view, actor_rows = self.frame_scene(scene, k)
-            views.append(view)
-            rows.append(actor_rows)
-        if self._renderer is None:
-            self._renderer = Renderer(self.rig)
-        rendered = self._renderer.render(views)
+        rendered, rows = self.render(scene, frames)
         t2 = time.perf_counter()
         sample["rgb_u8"] = torch.round(rendered.rgb * 255.0).to(torch.uint8)
         sample["lidar2img"] = self.lidar2img[None].repeat(self.queue_length, 1, 1, 1)
-        sample["gt_boxes_2d"] = self._boxes_2d(scene, keep, rows[-1], rendered, sample["gt_boxes_3d"])
+        sample["gt_boxes_2d"] = targets.boxes_2d(self.rig, keep, rows[-1], rendered, sample["gt_boxes_3d"])
         self.timings["render"] += t2 - t1
         self.timings["targets"] += (t1 - t0) + (time.perf_counter() - t2)
         return sample
+
+    def render(self, scene: Scene, frames: list[int]):
+        """Render keyframes of a scene: (Rendered, per frame the actor id of each actor box row)."""
+        views, rows = zip(*(self.frame_scene(scene, k) for k in frames))
+        if self._renderer is None:
+            self._renderer = Renderer(self.rig)
+        return self._renderer.render(list(views)), list(rows)
 
     def frame_scene(self, scene: Scene, k: int) -> tuple[FrameScene, np.ndarray]:
         """Boxes the renderer draws at keyframe k (actors in render range, then buildings) and the
@@ -254,31 +253,3 @@ class SyntheticTownDataset(Dataset):
         colours = np.concatenate([scene.colours[ids], scene.building_colours[near]])
         styles = np.concatenate([CLASS_STYLE[scene.labels[ids]], np.full(len(near), BUILDING)])
         return FrameScene(boxes, colours, styles, pose, scene.raster), ids
-
-    def _boxes_2d(self, scene, keep, actor_rows, rendered, boxes_3d) -> dict:
-        """GT 2D boxes of the current frame: every (camera, in-range actor) whose clipped projection
-        is in the image, with the visible fraction measured in the instance buffer."""
-        n_cam = len(self.rig.names)
-        corners = box_corners(boxes_3d["boxes"].double().numpy())
-        rect, in_view = image_rects(corners, self.rig.lidar2cam(), self.rig.intrinsics(), self.image_size)
-        row_of = {int(a): r for r, a in enumerate(actor_rows)}
-        rows = torch.tensor([row_of[int(a)] for a in keep], dtype=torch.long)
-        cover = (
-            rendered.coverage[-1][:, rows].double()
-            if len(rows)
-            else torch.zeros(n_cam, 0, dtype=torch.float64)
-        )
-        seen = (
-            rendered.visible[-1][:, rows].double()
-            if len(rows)
-            else torch.zeros(n_cam, 0, dtype=torch.float64)
-        )
-        visible = torch.where(cover > 0, seen / cover.clamp(min=1), torch.zeros_like(cover))
-        cam, m = np.nonzero(in_view)
-        return {
-            "boxes": torch.from_numpy(rect[cam, m]).float().reshape(-1, 4),
-            "cam": torch.from_numpy(cam).long(),
-            "label": boxes_3d["label"][m],
-            "visible": visible[cam, m].float(),
-            "instance": boxes_3d["instance"][m],
-        }

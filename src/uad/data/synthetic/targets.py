@@ -14,7 +14,8 @@ import torch
 
 from uad.classes import metric_class_mask
 from uad.data.batch import NUM_FUTURE_STEPS
-from uad.data.synthetic.rig import LIDAR_HEIGHT
+from uad.data.synthetic.projection import box_corners, image_rects
+from uad.data.synthetic.rig import LIDAR_HEIGHT, CameraRig
 from uad.data.synthetic.simulation import Scene
 from uad.geometry import BevGrid, boundary_outline, metric_grid, rasterize_boxes, rasterize_polygons
 
@@ -113,3 +114,24 @@ def drivable_boundary(scene: Scene, k: int) -> torch.Tensor:
         if (local.min(0) < reach).all() and (local.max(0) > -reach).all():
             polys.append(local)
     return boundary_outline(rasterize_polygons(polys, BOUNDARY_GRID))
+
+
+def boxes_2d(rig: CameraRig, keep: np.ndarray, actor_rows: np.ndarray, rendered, boxes_3d: dict) -> dict:
+    """GT 2D boxes of the current frame: every (camera, GT box) whose near-clipped projection is in the
+    image, with the visible fraction = pixels where it is the nearest surface / pixels it would cover."""
+    rect, in_view = image_rects(
+        box_corners(boxes_3d["boxes"].double().numpy()), rig.lidar2cam(), rig.intrinsics(), rig.image_size
+    )
+    row_of = {int(a): r for r, a in enumerate(actor_rows)}
+    rows = torch.tensor([row_of[int(a)] for a in keep], dtype=torch.long)
+    cover = rendered.coverage[-1][:, rows].double()  # (N, M)
+    seen = rendered.visible[-1][:, rows].double()
+    visible = torch.where(cover > 0, seen / cover.clamp(min=1), torch.zeros_like(cover))
+    cam, m = np.nonzero(in_view)
+    return {
+        "boxes": torch.from_numpy(rect[cam, m]).float().reshape(-1, 4),
+        "cam": torch.from_numpy(cam).long(),
+        "label": boxes_3d["label"][m],
+        "visible": visible[cam, m].float(),
+        "instance": boxes_3d["instance"][m],
+    }

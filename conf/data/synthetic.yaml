@@ -1,0 +1,27 @@
+# The built-in synthetic town (DESIGN.md §4.1): procedural roads, traffic and an ego expert rendered
+# for the nuScenes six-camera rig on the CPU, no download. `python scripts/preview.py data=synthetic`
+_target_: uad.data.datamodule.UADDataModule
+dataset:
+  _target_: uad.data.synthetic.SyntheticTownDataset
+  _partial_: true           # the DataModule calls it with split=train|val|test and labeler=...
+  image_size: [128, 224]    # [H, W] of every camera image (intrinsics follow)
+  queue_length: 2           # frames per sample: current + history keyframes (0.5 s apart) for the temporal BEV
+  num_scenes:               # scenes per split; each scene is 20 s = 40 keyframes = 40 samples
+    train: 48
+    val: 8
+    test: 8
+  seeds:                    # one seed per split; must differ (disjoint towns); sample = f(seed, scene, keyframe)
+    train: 1001
+    val: 2002
+    test: 3003
+  occupancy_classes: vehicle # collision occupancy classes: vehicle (UniAD/VAD) | vehicle+pedestrian
+  cache_dir: null           # folder for rendered samples (about 0.5 MB each); null = render on demand
+  box_range: 60.0           # GT 3D / 2D boxes for actors within this distance of the ego (m)
+  render_range: 100.0       # actors beyond this distance are not drawn (m)
+  scene_cache: 64           # simulated scenes kept per worker process (LRU)
+labeler: ${labels}          # PretextLabeler (config group labels/) or null: no rois / bev_mask
+batch_size: 4               # training batch size
+val_batch_size: null        # null = batch_size
+num_workers: 2              # DataLoader workers (each simulates and renders on one thread)
+pin_memory: false           # true when training on a GPU
+persistent_workers: true    # keep workers (and their scene caches) across epochs
