@@ -18,4 +18,7 @@ dataset:
   split_map: null           # {train: ..., val: ..., test: ...} official split names for custom installs
 labeler: ${labels}          # PretextLabeler (config group labels/, ROIs from detector/: cached or gt2d)
 batch_size: 1               # per device (the paper: 1 per GPU at 1600x900)
-num_workers: 4              # DataLoader workers per device (image decoding dominates)
+val_batch_size: null        # null = batch_size
+num_workers: 4              # DataLoader workers per device (JPEG decoding dominates)
+pin_memory: true            # nuScenes runs on GPUs
+persistent_workers: true    # keep workers (and the index they share) across epochs
