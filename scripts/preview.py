@@ -39,14 +39,23 @@ def draw_cameras(fig, grid, sample):
         cam = CAMERA_NAMES.index(name)
         ax = fig.add_subplot(grid[k // 3, k % 3])
         ax.imshow(images[cam])
-        for box, label, vis in zip(boxes["boxes"][boxes["cam"] == cam], boxes["label"][boxes["cam"] == cam], boxes["visible"][boxes["cam"] == cam]):
+        for box, label, vis in zip(
+            boxes["boxes"][boxes["cam"] == cam],
+            boxes["label"][boxes["cam"] == cam],
+            boxes["visible"][boxes["cam"] == cam],
+        ):
             x0, y0, x1, y1 = box.tolist()
             colour = GROUP_COLOURS[CLASS_TO_GROUP[CLASSES[int(label)]]]
-            ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, lw=0.8, ec=colour, alpha=0.3 + 0.7 * float(vis)))
+            ax.add_patch(
+                Rectangle(
+                    (x0, y0), x1 - x0, y1 - y0, fill=False, lw=0.8, ec=colour, alpha=0.3 + 0.7 * float(vis)
+                )
+            )
         if rois is not None:
             for box, label in zip(rois["boxes"][rois["cam"] == cam], rois["label"][rois["cam"] == cam]):
                 x0, y0, x1, y1 = box.tolist()
-                ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, lw=1.0, ls="--", ec="white"))
+                ec = GROUP_COLOURS[GROUPS[int(label)]]
+                ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, lw=1.0, ls="--", ec=ec))
         ax.set_title(name, fontsize=7)
         ax.axis("off")
 
@@ -60,14 +69,31 @@ def draw_bev(ax, sample, dataset, bev_range):
     pose = targets.ego_pose(scene, meta["frame"])
     if "bev_mask" in sample:
         half = getattr(getattr(dataset.labeler, "grid", None), "half_range", bev_range)
-        ax.imshow(sample["bev_mask"].numpy(), origin="lower", extent=(-half, half, -half, half), cmap="Greens", alpha=0.5, zorder=1)
+        ax.imshow(
+            sample["bev_mask"].numpy(),
+            origin="lower",
+            extent=(-half, half, -half, half),
+            cmap="Greens",
+            alpha=0.5,
+            zorder=1,
+        )
     for poly in scene.road_polygons:
         ax.add_patch(Polygon(targets.to_frame(poly, pose), fc="0.75", ec="none", zorder=0))
     boxes = sample["gt_boxes_3d"]
     for box, label in zip(boxes["boxes"].tolist(), boxes["label"].tolist()):
         group = CLASS_TO_GROUP[CLASSES[label]]
-        ax.add_patch(Polygon(_footprint(box[0], box[1], box[3], box[4], box[6]), fc=GROUP_COLOURS[group], ec="k", lw=0.3, zorder=2))
-    ax.add_patch(Polygon(_footprint(0.0, 0.5, 4.084, 1.85, math.pi / 2), fc="limegreen", ec="k", lw=0.5, zorder=3))
+        ax.add_patch(
+            Polygon(
+                _footprint(box[0], box[1], box[3], box[4], box[6]),
+                fc=GROUP_COLOURS[group],
+                ec="k",
+                lw=0.3,
+                zorder=2,
+            )
+        )
+    ax.add_patch(
+        Polygon(_footprint(0.0, 0.5, 4.084, 1.85, math.pi / 2), fc="limegreen", ec="k", lw=0.5, zorder=3)
+    )
     traj = sample["gt_traj"][sample["gt_traj_mask"] > 0].numpy()
     ax.plot(np.r_[0.0, traj[:, 0]], np.r_[0.0, traj[:, 1]], "-o", color="magenta", ms=2, lw=1, zorder=4)
     ax.set_xlim(-bev_range, bev_range)

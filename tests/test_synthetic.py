@@ -54,7 +54,11 @@ def test_full_sample_follows_the_batch_contract(labeler):
     assert float(sample["ego_status"][0]) == 0.0 and float(sample["ego_status"][5]) >= 0.0
     batch = contract.collate([sample, ds[4]])
     assert batch["images"].shape == (2, q, n, 3, h, w) and batch["command"].shape == (2,)
-    assert batch["occupancy"].shape == (2, 6, 200, 200) and batch["drivable_boundary"].shape == (2, 1000, 1000)
+    assert batch["occupancy"].shape == (2, 6, 200, 200) and batch["drivable_boundary"].shape == (
+        2,
+        1000,
+        1000,
+    )
     assert isinstance(batch["rois"], list) and len(batch["rois"]) == 2
 
 

@@ -68,7 +68,9 @@ def test_cameras_cover_360_degrees_and_face_their_yaw():
 def test_rendered_car_depth_and_box_match_projection():
     rig = CameraRig(SIZE)
     car = np.array([[1.0, 18.0, -LIDAR_HEIGHT + 0.8, 4.5, 1.9, 1.6, math.pi / 2]])  # ahead, driving away
-    view = FrameScene(car, np.array([[0.8, 0.1, 0.1]]), np.array([VEHICLE]), (0.0, 0.0, math.pi / 2), _flat_raster())
+    view = FrameScene(
+        car, np.array([[0.8, 0.1, 0.1]]), np.array([VEHICLE]), (0.0, 0.0, math.pi / 2), _flat_raster()
+    )
     out = Renderer(rig).render([view])
     l2i = rig.lidar2img()[0]
     uvz = l2i @ np.append(car[0, :3], 1.0)
@@ -109,7 +111,12 @@ def test_sample_boxes_land_in_their_2d_boxes_at_their_depth(town):
         row = int(np.flatnonzero(rows[0] == int(inst))[0])
         ys, xs = torch.nonzero(rendered.box_index[0, cam] == row, as_tuple=True)
         if len(ys):
-            assert xs.min() >= x0 - 1 and xs.max() + 1 <= x1 + 1 and ys.min() >= y0 - 1 and ys.max() + 1 <= y1 + 1
+            assert (
+                xs.min() >= x0 - 1
+                and xs.max() + 1 <= x1 + 1
+                and ys.min() >= y0 - 1
+                and ys.max() + 1 <= y1 + 1
+            )
         assert 0.0 <= float(vis) <= 1.0
         if vis > 0.5 and 0 <= u < SIZE[1] and 0 <= v < SIZE[0]:
             iu, iv = int(u), int(v)
@@ -153,7 +160,9 @@ def test_trajectory_starts_at_the_ego_and_follows_its_speed(town):
 
 @pytest.mark.slow
 def test_occupancy_matches_future_gt_boxes():
-    wide = SyntheticTownDataset(split="val", image_size=SIZE, queue_length=7, box_range=100.0, num_scenes={"val": 1})
+    wide = SyntheticTownDataset(
+        split="val", image_size=SIZE, queue_length=7, box_range=100.0, num_scenes={"val": 1}
+    )
     k = 8
     occ = wide.annotations(k, rasters=True)["occupancy"]
     vehicle = torch.tensor(metric_class_mask("vehicle"))
@@ -167,7 +176,10 @@ def test_occupancy_matches_future_gt_boxes():
         assert ref.any()
         mismatch = (ref ^ occ[t - 1]).sum().item()
         assert mismatch <= 0.02 * ref.sum().item(), f"step {t}: {mismatch} cells differ"
-    assert CLASSES.index("pedestrian") not in future["gt_boxes_3d"]["label"][vehicle[future["gt_boxes_3d"]["label"]]]
+    assert (
+        CLASSES.index("pedestrian")
+        not in future["gt_boxes_3d"]["label"][vehicle[future["gt_boxes_3d"]["label"]]]
+    )
 
 
 def test_road_boundary_surrounds_the_ego(town):

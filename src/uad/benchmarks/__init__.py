@@ -1,1 +1,1 @@
-"""Benchmarks: scripts that print Markdown tables (never asserted in tests)."""
+"""Benchmarks that print Markdown tables (timings are measured here, never asserted in tests)."""

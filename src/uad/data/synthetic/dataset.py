@@ -156,13 +156,16 @@ class SyntheticTownDataset(Dataset):
         return divmod(int(index), KEYFRAMES)
 
     def __getitem__(self, index: int) -> dict:
+        with single_thread():
+            return self._get(index)
+
+    def _get(self, index: int) -> dict:
         start = time.perf_counter()
         scene_index, frame = self.locate(index)
         token = f"town-{self.split}-{scene_index:04d}-{frame:02d}"
         raw = self.cache.load(token) if self.cache else None
         if raw is None:
-            with single_thread():
-                raw = self._build(scene_index, frame)
+            raw = self._build(scene_index, frame)
             if self.cache:
                 self.cache.save(token, raw)
         sample = {k: v for k, v in raw.items() if k != "rgb_u8"}

@@ -18,7 +18,7 @@ from uad.data.synthetic.roads import RoadNetwork, Route, random_route
 from uad.data.synthetic.traffic import REASONS
 
 EGO_LENGTH, EGO_WIDTH, EGO_CENTER_AHEAD = 4.084, 1.85, 0.5
-P_STRAIGHT = 0.75
+P_STRAIGHT = 0.7
 OBSTACLE_REASONS = tuple(REASONS.index(r) for r in ("vehicle", "pedestrian", "barrier", "stop"))
 
 
@@ -30,10 +30,12 @@ class EgoPlan:
 
 
 def plan_ego(net: RoadNetwork, rng: np.random.Generator, min_length: float = 420.0) -> EgoPlan:
-    """Start on a random lane (long enough to accelerate), desired speed 8.5-12.5 m/s, 20 % from rest."""
+    """Start on a random lane within 80 m of its junction (a 20 s scene covers about 100 m, so this
+    keeps junctions in most scenes), desired speed 8.5-12.5 m/s, 20 % of the scenes from rest."""
     lanes = [d for d in net.directed_edges() if Path.from_points(net.lane(*d)).length > 30.0]
     lane = lanes[int(rng.integers(len(lanes)))]
-    p = rng.uniform(0.0, Path.from_points(net.lane(*lane)).length - 10.0)
+    length = Path.from_points(net.lane(*lane)).length
+    p = rng.uniform(max(0.0, length - 80.0), length - 10.0)
     route = random_route(net, rng, lane, p, min_length, P_STRAIGHT)
     v0 = rng.uniform(8.5, 12.5)
     v_init = 0.0 if rng.random() < 0.2 else rng.uniform(0.3, 1.0) * v0

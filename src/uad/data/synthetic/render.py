@@ -75,6 +75,17 @@ class Renderer:
         self.dirs = torch.from_numpy(np.einsum("nij,npj->npi", rot, cam)).float()  # LiDAR frame
         self.origins = torch.from_numpy(rig.positions).float()  # (N, 3)
         self.lidar2cam, self.intrinsics = rig.lidar2cam(), k
+        # per-rig constants: rays that reach the ground (and where, in the planning frame), sky, ray length
+        down = torch.nonzero(self.dirs[..., 2] < -1e-6)  # (D, 2): camera, pixel
+        d, o = self.dirs[down[:, 0], down[:, 1]], self.origins[down[:, 0]]
+        t = (-LIDAR_HEIGHT - o[:, 2]) / d[:, 2]
+        keep = t < GROUND_LIMIT
+        self.ground_ray = down[keep, 0] * (h * w) + down[keep, 1]  # (D,) index into one frame's rays
+        self.ground_t, self.ground_xy = t[keep], (o[:, :2] + t[:, None] * d[:, :2])[keep]
+        flat = self.dirs.reshape(-1, 3)
+        self.ray_norm = flat.norm(dim=1)
+        up = (flat[:, 2] / self.ray_norm * 2.5).clamp(0.0, 1.0)[:, None]
+        self.sky = SKY_HORIZON * (1 - up) + SKY_ZENITH * up  # (N*HW, 3)
 
     def render(self, frames: list[FrameScene]) -> Rendered:
         n_cam, (h, w) = len(self.rig.names), self.rig.image_size
@@ -209,20 +220,14 @@ class Renderer:
         return base * light[:, None]
 
     def _ground(self, frames, dirs, origins):
-        """Ground-plane colour and depth of every ray, (V*HW, 3) and (V*HW,)."""
-        hw = dirs.shape[0] // origins.shape[0]
-        o = origins.repeat_interleave(hw, 0)  # (V*HW, 3)
-        t = (-LIDAR_HEIGHT - o[:, 2]) / torch.where(
-            dirs[:, 2] < -1e-6, dirs[:, 2], torch.full_like(o[:, 2], -1e-6)
-        )
-        ground = (dirs[:, 2] < -1e-6) & (t < GROUND_LIMIT)
-        t = torch.where(ground, t, torch.zeros_like(t))
-        px, py = o[:, 0] + t * dirs[:, 0], o[:, 1] + t * dirs[:, 1]
-        pose = torch.tensor([f.ego_pose for f in frames], dtype=torch.float64).float()
-        pose = pose.repeat_interleave(len(self.rig.names) * hw, 0)  # (V*HW, 3)
-        a = pose[:, 2] - math.pi / 2  # planning frame -> world rotation
-        wx = pose[:, 0] + torch.cos(a) * px - torch.sin(a) * py
-        wy = pose[:, 1] + torch.sin(a) * px + torch.cos(a) * py
+        """Ground-plane colour and depth of every ray, (V*HW, 3) and (V*HW,): the rays that reach
+        the ground (closer than GROUND_LIMIT) are fixed per rig, only the world texture changes."""
+        px, py = self.ground_xy[:, 0], self.ground_xy[:, 1]
+        pose = torch.tensor([f.ego_pose for f in frames], dtype=torch.float64)
+        a = pose[:, 2:3] - math.pi / 2  # planning frame -> world rotation, (Q, 1)
+        cos, sin = torch.cos(a).float(), torch.sin(a).float()
+        wx = pose[:, 0:1].float() + cos * px - sin * py  # (Q, D)
+        wy = pose[:, 1:2].float() + sin * px + cos * py
         raster = frames[0].raster
         classes = torch.from_numpy(raster.classes)
         col = torch.floor((wx - float(raster.origin[0])) / raster.res).long()
@@ -234,13 +239,18 @@ class Renderer:
             torch.remainder(torch.floor(wx / 0.4).long(), 256) * 256
             + torch.remainder(torch.floor(wy / 0.4).long(), 256)
         ]
-        colour = GROUND_COLOURS[cls] * (1.0 + GROUND_NOISE[cls] * tex)[:, None]
-        return colour, torch.where(ground, t, torch.full_like(t, math.inf))
+        per_frame = self.dirs.shape[0] * self.dirs.shape[1]
+        index = (torch.arange(len(frames))[:, None] * per_frame + self.ground_ray[None]).flatten()  # (Q*D,)
+        colour = torch.zeros(len(frames) * per_frame, 3)
+        depth = torch.full((len(frames) * per_frame,), math.inf)
+        colour[index] = (GROUND_COLOURS[cls] * (1.0 + GROUND_NOISE[cls] * tex)[..., None]).reshape(-1, 3)
+        depth[index] = self.ground_t.repeat(len(frames))
+        return colour, depth
 
     def _fog_and_sky(self, colour, depth, dirs):
-        norm = dirs.norm(dim=1)
-        fog = torch.exp(-(depth * norm) / FOG_DISTANCE)[:, None]  # 0 where depth is inf
-        up = (dirs[:, 2] / norm * 2.5).clamp(0.0, 1.0)[:, None]
-        sky = SKY_HORIZON * (1 - up) + SKY_ZENITH * up
-        out = torch.where(torch.isinf(depth)[:, None], sky, colour * fog + SKY_HORIZON * (1 - fog))
+        q = depth.shape[0] // self.ray_norm.shape[0]
+        fog = torch.exp(-(depth * self.ray_norm.repeat(q)) / FOG_DISTANCE)[:, None]  # 0 where depth is inf
+        out = torch.where(
+            torch.isinf(depth)[:, None], self.sky.repeat(q, 1), colour * fog + SKY_HORIZON * (1 - fog)
+        )
         return out.clamp(0.0, 1.0)

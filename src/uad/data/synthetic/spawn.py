@@ -52,7 +52,7 @@ def spawn(net: RoadNetwork, rng: np.random.Generator, ego: Route, ego_v: float, 
         return all(np.linalg.norm(xy - t) > radius for t in taken)
 
     # leaders share the ego's path: they slow it down, and some stop for a while (drop-offs, parking)
-    for _ in range(int(rng.choice(3, p=[0.3, 0.45, 0.25]))):
+    for _ in range(int(rng.choice(3, p=[0.35, 0.45, 0.2]))):
         s0 = rng.uniform(14.0, 70.0)
         xy, _ = ego.path.at(s0)
         if not free(xy, 12.0):
