@@ -67,7 +67,7 @@ def main(argv=None) -> int:
         total.backward()
         torch.nn.utils.clip_grad_norm_(model.parameters(), 35.0)  # UniAD's clip
         opt.step()
-        history.append({"total": float(total), **{k: float(v) for k, v in terms.items()}})
+        history.append({"total": float(total.detach()), **{k: float(v) for k, v in terms.items()}})
         if (step + 1) % args.every == 0 or step == 0:
             recent = history[-len(batches) :]
             avg = {k: statistics.mean(h[k] for h in recent) for k in ("total", *TERMS)}

@@ -146,3 +146,18 @@ def test_save_load_round_trip_is_exact():
     loaded.check_config(ckpt["config"])
     with pytest.raises(ValueError, match=r"model.theta: 6.0 != 4.0"):
         loaded.check_config({**ckpt["config"], "theta": 6.0})
+
+
+def test_channels_last_changes_layout_not_results():
+    b = batch(queue=1)
+    with torch.no_grad():
+        a = make().eval()(b)["traj"]
+        c = make(channels_last=True).eval()(b)["traj"]
+    assert torch.allclose(a, c, atol=1e-4)
+
+
+def test_objectness_targets_follow_the_partition():
+    b = batch(queue=1)
+    assert make().objectness_targets(b["bev_mask"]).shape == (2, 90)
+    cells = make(angular=False, bev_size=20)
+    assert torch.equal(cells.objectness_targets(b["bev_mask"]), b["bev_mask"].flatten(1).float())

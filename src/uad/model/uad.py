@@ -133,6 +133,10 @@ class UAD(nn.Module):
             out["bev"] = bev
         return out
 
+    def objectness_targets(self, bev_mask: torch.Tensor) -> torch.Tensor:
+        """Y_obj [B, K] for `outputs["objectness"]` (M flattened [B, Hb*Wb] when angular=false)."""
+        return self.sectors.labels(bev_mask)
+
     # ---- objective ---------------------------------------------------------------------------
     def loss(self, batch: dict, outputs: dict) -> tuple[torch.Tensor, dict]:
         """L = sum_k w_k L_k over the views (original + rotations in training); terms are detached."""
