@@ -130,7 +130,7 @@ def test_polygon_raster_and_outline():
     grid = BevGrid(size=20, half_range=10.0)
     square = [[-5.0, -5.0], [5.0, -5.0], [5.0, 5.0], [-5.0, 5.0]]
     filled = rasterize_polygons([square], grid)
-    assert 90 <= filled.sum() <= 121
+    assert filled.sum() == 100  # centres at -4.5 .. 4.5 on a 1 m grid
     outline = boundary_outline(filled)
     assert outline.sum() < filled.sum() and not outline[10, 10]
     assert (outline & ~filled).sum() == 0

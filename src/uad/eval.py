@@ -14,6 +14,7 @@ from hydra.utils import instantiate
 from lightning.pytorch.utilities import rank_zero_info
 from omegaconf import DictConfig, OmegaConf
 
+from uad import CONFIG_DIR
 from uad.checkpoint import config_differences, load_checkpoint, resolve_ckpt_path
 from uad.evaluation import run_evaluation, write_report
 from uad.lit import UADLitModule
@@ -46,7 +47,7 @@ def evaluate(cfg: DictConfig) -> tuple[dict, dict]:
     return rows, {"cfg": cfg, "model": lit, "datamodule": datamodule, "trainer": trainer}
 
 
-@hydra.main(version_base="1.3", config_path="../../conf", config_name="eval")
+@hydra.main(version_base="1.3", config_path=CONFIG_DIR, config_name="eval")
 def main(cfg: DictConfig) -> None:
     evaluate(cfg)
 

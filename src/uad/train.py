@@ -14,7 +14,7 @@ from hydra.utils import instantiate
 from lightning.pytorch.utilities import rank_zero_info, rank_zero_only
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-from uad import ddp_hydra
+from uad import CONFIG_DIR, ddp_hydra
 from uad.checkpoint import config_differences, load_checkpoint, resolve_ckpt_path, run_dir_of
 from uad.evaluation import run_evaluation, write_report
 from uad.instantiate import instantiate_callbacks, instantiate_loggers
@@ -103,7 +103,7 @@ def _finish_wandb(loggers: list) -> None:
         wandb.finish()
 
 
-@hydra.main(version_base="1.3", config_path="../../conf", config_name="train")
+@hydra.main(version_base="1.3", config_path=CONFIG_DIR, config_name="train")
 def main(cfg: DictConfig) -> float | None:
     metrics, _ = train(cfg)
     # the value a Hydra sweeper optimises: validation L2 (NoAvg) of the final evaluation

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import torch
-from PIL import Image, ImageDraw
+from matplotlib.path import Path
 
 from uad.geometry.grid import BevGrid
 
@@ -45,17 +45,25 @@ def _window(lo: float, hi: float, grid: BevGrid) -> tuple[int, int]:
 
 
 def rasterize_polygons(polygons: list, grid: BevGrid) -> torch.Tensor:
-    """Union of filled polygons (each [P, 2] metres, x/y) -> bool [size, size] (row y, col x)."""
-    image = Image.new("1", (grid.size, grid.size), 0)
-    draw = ImageDraw.Draw(image)
+    """Union of filled polygons (each [P, 2] metres, x/y) -> bool [size, size] (row y, col x).
+
+    Exact centre rule (matplotlib's point-in-path test), evaluated only inside each polygon's
+    bounding window; image-drawing fills are off by a cell on some edges.
+    """
+    occ = np.zeros((grid.size, grid.size), dtype=bool)
+    centers = grid.centers(torch.float64).numpy()
     for poly in polygons:
         pts = np.asarray(poly, dtype=np.float64)
         if len(pts) < 3:
             continue
-        # pixel u = column (x), v = row (y); cell centre j sits at u = j
-        uv = (pts + grid.half_range) / grid.cell_size - 0.5
-        draw.polygon([tuple(p) for p in uv.tolist()], fill=1)
-    return torch.from_numpy(np.array(image, dtype=bool))
+        lo_j, hi_j = _window(pts[:, 0].min(), pts[:, 0].max(), grid)
+        lo_i, hi_i = _window(pts[:, 1].min(), pts[:, 1].max(), grid)
+        if lo_j >= hi_j or lo_i >= hi_i:
+            continue
+        cx, cy = np.meshgrid(centers[lo_j:hi_j], centers[lo_i:hi_i])
+        inside = Path(pts).contains_points(np.stack([cx.ravel(), cy.ravel()], 1))
+        occ[lo_i:hi_i, lo_j:hi_j] |= inside.reshape(cx.shape)
+    return torch.from_numpy(occ)
 
 
 def boundary_outline(filled: torch.Tensor) -> torch.Tensor:
