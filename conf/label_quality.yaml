@@ -20,7 +20,7 @@ limit: 40
 bev_size: 50
 half_range: 51.2
 theta: 4
-pillar_heights: [-1.0, 0.0, 1.0, 2.0, 3.0]
+pillar_heights: [-1.5, -0.5, 0.5, 1.5, 2.5]
 prompts: [vehicle, pedestrian, barrier]
 # confidence thresholds evaluated for sources with real scores (gt2d always scores 1.0)
 thresholds: [0.30, 0.35, 0.40]

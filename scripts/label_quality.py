@@ -13,6 +13,7 @@ from __future__ import annotations
 import time
 
 import hydra
+import torch
 from hydra.utils import instantiate
 from omegaconf import DictConfig
 from rich.progress import track
@@ -43,8 +44,10 @@ def run(cfg: DictConfig) -> str:
     counts = {key: SectorCounts() for key in labelers}
     rois = dict.fromkeys(labelers, 0)
     total = len(dataset) if cfg.limit is None else min(int(cfg.limit), len(dataset))
+    # `limit` samples spread evenly over the split (every scene, not the first frames of one)
+    indices = torch.linspace(0, len(dataset) - 1, total).round().long().tolist()
     start, positives = time.perf_counter(), 0
-    for index in track(range(total), description=f"{cfg.split}: label quality"):
+    for index in track(indices, description=f"{cfg.split}: label quality"):
         sample = dataset[index]
         target = gt_sectors(sample, partition, float(cfg.min_visible))
         positives += int(target.sum())

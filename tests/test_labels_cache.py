@@ -2,6 +2,7 @@
 
 import importlib.util
 import os
+import pickle
 import subprocess
 import sys
 from pathlib import Path
@@ -9,6 +10,7 @@ from pathlib import Path
 import pytest
 import torch
 from hydra import compose, initialize_config_dir
+from hydra.utils import instantiate
 
 from uad.labels import PretextLabeler
 from uad.labels.cache import RoiCache, RoiCacheError, cache_version
@@ -227,3 +229,16 @@ def test_pseudo_labels_script_runs_tiny_gdino_and_resumes(tiny_gdino, tmp_path):
     torch.save(entry, entry_path)
     with pytest.raises(RoiCacheError, match="stale ROI cache entry for sample 'train/sample-002'"):
         RoiCache.open(cache_dir).read("train/sample-002", (48, 80))
+
+
+@pytest.mark.parametrize("detector", ["gt2d", "simulated", "grounding_dino", "cached"])
+def test_detector_configs_compose_and_instantiate(detector, tmp_path):
+    with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("pseudo_labels", overrides=[f"detector={detector}", f"cache_dir={tmp_path}"])
+        quality = compose("label_quality")
+    source = instantiate(cfg.detector)
+    assert callable(source) and source.name == detector
+    assert cfg.labels is None and cfg.split == "train"
+    assert sorted(quality.sources) == ["gt2d", "simulated"]
+    labeler = PretextLabeler(source, prompts=["vehicle"], bev_size=10)
+    assert pickle.loads(pickle.dumps(labeler)).roi_source.name == detector

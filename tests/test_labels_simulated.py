@@ -55,7 +55,7 @@ def test_scores_rank_quality_and_thresholds_matter():
     good = det(many_boxes(visible=1.0, side=30.0))["score"].mean()
     poor = det(many_boxes(visible=0.4, side=6.0))["score"].mean()
     assert good > poor + 0.2
-    mid = many_boxes(visible=0.25, side=10.0)  # quality ~0.24: scores around 0.35
+    mid = many_boxes(visible=0.5, side=10.0)  # quality ~0.37: scores around 0.34
     rates = [recall(det, mid, t) for t in (0.30, 0.35, 0.40)]
     assert rates[0] > rates[1] + 0.02 and rates[1] > rates[2] + 0.02
 

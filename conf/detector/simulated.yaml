@@ -7,14 +7,14 @@ max_recall: 0.95
 # miss probability grows with occlusion: p ~ visible ** occlusion_power
 occlusion_power: 1.0
 # smallness scale: p ~ 1 - exp(-sqrt(area) / image_height / small_size)
-small_size: 0.04
+small_size: 0.08
 # std of each box edge as a fraction of the box width / height
 jitter: 0.06
 # score of a detected object = score_low + (score_high - score_low) * quality + noise
-score_low: 0.2
-score_high: 0.85
+score_low: 0.15
+score_high: 0.65
 # std of the score noise
-score_noise: 0.08
+score_noise: 0.1
 # mean number of false positives per camera (Poisson)
 fp_per_camera: 1.0
 # false-positive scores: fp_score_min + (fp_score_max - fp_score_min) * u ** fp_score_power

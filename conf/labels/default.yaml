@@ -11,5 +11,7 @@ rule_filter: true
 # M's grid equals the model's BEV grid
 bev_size: ${model.bev_size}
 half_range: ${model.half_range}
-# heights (m, planning frame z) of each cell's pillar points projected into the cameras
-pillar_heights: [-1.0, 0.0, 1.0, 2.0, 3.0]
+# heights (m, planning frame z; the LiDAR is 1.84 m above the ground) of each cell's pillar points;
+# reaching down to 0.34 m above the ground catches cones and barriers (synthetic val: gt2d sector
+# recall 0.954 vs 0.945 for [-1, 0, 1, 2, 3] at 50x50, same cost)
+pillar_heights: [-1.5, -0.5, 0.5, 1.5, 2.5]

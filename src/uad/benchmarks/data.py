@@ -2,9 +2,12 @@
 
     python -m uad.benchmarks.data [--workers 0 2] [--batches 8] [--warmup 1] [--config conf/data/synthetic.yaml]
 
-For each worker count the train loader is iterated for `warmup` batches (workers start, first scenes
-are simulated) and then timed for `batches` batches. The time split (simulate / render / targets /
-labels) is measured inside the dataset of the 0-worker run, where it runs in this process.
+For each worker count the train loader is iterated for `warmup` batches (workers start) and then
+timed for `batches` batches, twice: `cold` = fresh processes that still simulate every scene they meet
+(the first epoch), `warm` = every train scene simulated beforehand in this process (forked workers
+inherit them), which is the steady state of persistent workers after the first epoch. The time split
+(simulate / render / targets / labels) is measured inside the dataset of the 0-worker runs, where it
+runs in this process.
 """
 
 from __future__ import annotations
@@ -31,8 +34,12 @@ def load_datamodule(config: str | Path = DEFAULT_CONFIG, num_workers: int = 0, l
     return datamodule
 
 
-def time_loader(datamodule, batches: int, warmup: int) -> dict:
+def time_loader(datamodule, batches: int, warmup: int, warm: bool = False) -> dict:
     datamodule.setup("fit")
+    if warm:
+        dataset = datamodule.dataset("train")
+        for scene in range(dataset.num_scenes):
+            dataset.scene(scene)
     loader = iter(datamodule.train_dataloader())
     for _ in range(warmup):
         next(loader)
@@ -47,19 +54,25 @@ def time_loader(datamodule, batches: int, warmup: int) -> dict:
 
 
 def benchmark_data(
-    workers=(0, 2), batches: int = 8, warmup: int = 1, config=DEFAULT_CONFIG, labeler=None
+    workers=(0, 2),
+    batches: int = 8,
+    warmup: int = 1,
+    config=DEFAULT_CONFIG,
+    labeler=None,
+    modes=("cold", "warm"),
 ) -> list[dict]:
     rows = []
-    for w in workers:
-        result = time_loader(load_datamodule(config, w, labeler), batches, warmup)
-        rows.append({"workers": w, **result})
+    for mode in modes:
+        for w in workers:
+            result = time_loader(load_datamodule(config, w, labeler), batches, warmup, warm=mode == "warm")
+            rows.append({"mode": mode, "workers": w, **result})
     return rows
 
 
 def to_markdown(rows: list[dict]) -> str:
     lines = [
-        "| workers | samples/s | ms/sample | render | simulate | targets | labels |",
-        "|---|---|---|---|---|---|---|",
+        "| scenes | workers | samples/s | ms/sample | render | simulate | targets | labels |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         spent, total = r["spent"], max(r["spent"]["total"], 1e-9)
@@ -81,8 +94,9 @@ def main(argv=None) -> None:
     parser.add_argument("--batches", type=int, default=8)
     parser.add_argument("--warmup", type=int, default=1)
     parser.add_argument("--config", default=str(DEFAULT_CONFIG))
+    parser.add_argument("--modes", nargs="+", default=["cold", "warm"], choices=["cold", "warm"])
     args = parser.parse_args(argv)
-    rows = benchmark_data(args.workers, args.batches, args.warmup, args.config)
+    rows = benchmark_data(args.workers, args.batches, args.warmup, args.config, modes=args.modes)
     print(to_markdown(rows))
 
 
