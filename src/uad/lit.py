@@ -7,7 +7,6 @@ from collections.abc import Callable
 import lightning as L
 import torch
 
-from uad.geometry import angular_labels
 from uad.optim import param_groups
 
 
@@ -75,13 +74,6 @@ class UADLitModule(L.LightningModule):
             self.log(f"train/{name}", value, sync_dist=True, batch_size=batch_size)
         return total
 
-    def objectness_targets(self, batch: dict) -> torch.Tensor:
-        """Y_obj [B, K] for the angular model, or M flattened [B, Hb*Wb] for the no-angular ablation."""
-        partition = getattr(self.model, "partition", None)
-        if partition is None:
-            return batch["bev_mask"].flatten(1).float()
-        return angular_labels(batch["bev_mask"], partition.cell_sector, partition.num_sectors)
-
     def _evaluation_step(self, stage: str, batch: dict) -> dict:
         outputs = self.model(batch)
         self.planning[stage].update(outputs["traj"], batch)
@@ -89,7 +81,9 @@ class UADLitModule(L.LightningModule):
             self.baseline_planning[stage].update(self.baseline.predict(batch).to(outputs["traj"]), batch)
         if "objectness" in outputs and "bev_mask" in batch:
             probs = torch.sigmoid(outputs["objectness"])
-            self.objectness[stage].update(probs, self.objectness_targets(batch), batch["command"])
+            self.objectness[stage].update(
+                probs, self.model.objectness_targets(batch["bev_mask"]), batch["command"]
+            )
         return outputs
 
     def validation_step(self, batch: dict, batch_idx: int) -> dict:

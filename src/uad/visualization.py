@@ -64,30 +64,33 @@ def draw_trajectories(ax, pred: torch.Tensor, gt: torch.Tensor, mask: torch.Tens
     ax.tick_params(labelsize=6)
 
 
-def prediction_figure(batch: dict, outputs: dict, index: int, partition, half_range: float):
-    """One validation sample: 6 cameras with ROIs; predicted vs GT objectness; planned vs GT path."""
+def prediction_figure(batch: dict, outputs: dict, index: int, model):
+    """One validation sample: 6 cameras with ROIs; predicted vs GT objectness; planned vs GT path.
+
+    Sector (or cell) values are painted onto the BEV cells they cover: the paper's pseudo-BEV view.
+    """
     fig = plt.figure(figsize=(12, 6), dpi=100)
     cams = [fig.add_subplot(3, 6, i + 1) for i in range(6)]
-    rois = batch["rois"][index] if "rois" in batch else None
-    draw_cameras(cams, batch["images"][index, -1], rois)
-    size = int(batch["bev_mask"].shape[-1]) if "bev_mask" in batch else None
-    prob = torch.sigmoid(outputs["objectness"][index].float())
-    if partition is not None and size is not None:
-        from uad.geometry import angular_labels
-
-        target = angular_labels(batch["bev_mask"][index], partition.cell_sector, partition.num_sectors)
-        pred_map, gt_map = (pseudo_bev(v, partition.cell_sector, size) for v in (prob, target))
-    elif size is not None:
-        pred_map, gt_map = prob.reshape(size, size).cpu(), batch["bev_mask"][index].float().cpu()
-    if size is not None:
+    draw_cameras(cams, batch["images"][index, -1], batch["rois"][index] if "rois" in batch else None)
+    size, half_range = model.grid.size, model.grid.half_range
+    if "objectness" in outputs and "bev_mask" in batch:
+        prob = torch.sigmoid(outputs["objectness"][index].float())
+        target = model.objectness_targets(batch["bev_mask"][index : index + 1])[0]
+        cell_token = model.sectors.cell_token
         draw_bev(
-            fig.add_subplot(1, 3, 1, position=[0.05, 0.05, 0.28, 0.55]), pred_map, half_range, "predicted"
+            fig.add_axes((0.05, 0.05, 0.28, 0.55)),
+            pseudo_bev(prob, cell_token, size),
+            half_range,
+            "predicted",
         )
         draw_bev(
-            fig.add_subplot(1, 3, 2, position=[0.36, 0.05, 0.28, 0.55]), gt_map, half_range, "pseudo-label"
+            fig.add_axes((0.36, 0.05, 0.28, 0.55)),
+            pseudo_bev(target, cell_token, size),
+            half_range,
+            "pseudo-label",
         )
     draw_trajectories(
-        fig.add_subplot(1, 3, 3, position=[0.69, 0.05, 0.28, 0.55]),
+        fig.add_axes((0.69, 0.05, 0.28, 0.55)),
         outputs["traj"][index].detach().float(),
         batch["gt_traj"][index],
         batch["gt_traj_mask"][index],

@@ -26,8 +26,7 @@ class VisualizationCallback(L.Callback):
             return
         from uad.visualization import prediction_figure
 
-        model = pl_module.model
-        fig = prediction_figure(batch, outputs, 0, getattr(model, "partition", None), model.config.half_range)
+        fig = prediction_figure(batch, outputs, 0, pl_module.model)
         tag = f"val/prediction_{self._logged}"
         for logger in trainer.loggers:
             kind = type(logger).__name__
