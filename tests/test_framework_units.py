@@ -52,3 +52,12 @@ def test_resolve_ckpt_path(tmp_path):
     assert run_dir_of(found) == run.resolve()
     with pytest.raises(FileNotFoundError, match="no such checkpoint file"):
         resolve_ckpt_path(str(tmp_path / "nope.ckpt"), str(tmp_path), "train", "x")
+
+
+def test_config_differences_ignore_where_weights_came_from():
+    saved = {"backbone": {"name": "resnet18", "weights_dir": "/a", "checkpoint": None}, "compile": False}
+    current = {
+        "backbone": {"name": "resnet18", "weights_dir": "/b", "checkpoint": "/b/x.pth"},
+        "compile": True,
+    }
+    assert config_differences(saved, current) == []

@@ -4,7 +4,7 @@ _target_: uad.data.datamodule.UADDataModule
 dataset:
   _target_: uad.data.synthetic.SyntheticTownDataset
   _partial_: true           # the DataModule calls it with split=train|val|test and labeler=...
-  image_size: [128, 224]    # [H, W] of every camera image (intrinsics follow)
+  image_size: ${model.image_size} # [H, W] of every camera image (intrinsics follow)
   queue_length: 2           # frames per sample: current + history keyframes (0.5 s apart) for the temporal BEV
   num_scenes:               # scenes per split; each scene is 20 s = 40 keyframes = 40 samples
     train: 48

@@ -52,11 +52,18 @@ def flatten(d: dict, prefix: str = "") -> dict:
     return out
 
 
+# keys that say where weights came from or how the model runs, not what it computes: a checkpoint
+# trained on another machine or with compile on still matches
+NON_ARCHITECTURE_KEYS = ("backbone.checkpoint", "backbone.weights_dir", "compile", "channels_last")
+
+
 def config_differences(saved: dict, current: dict) -> list[str]:
-    """Human-readable list of keys whose values differ between two nested configs."""
+    """Human-readable list of model-config keys whose values differ (architecture keys only)."""
     a, b = flatten(saved), flatten(current)
     diffs = []
     for key in sorted(set(a) | set(b)):
+        if key in NON_ARCHITECTURE_KEYS:
+            continue
         va, vb = a.get(key, "<missing>"), b.get(key, "<missing>")
         if _normalise(va) != _normalise(vb):
             diffs.append(f"model.{key}: checkpoint={va!r} config={vb!r}")
