@@ -8,7 +8,7 @@ defaults:
 labels: null                # set to a PretextLabeler config to also draw the filtered ROIs and BEV mask M
 out: preview.png            # output PNG path
 split: val                  # train | val | test
-index: 10                   # sample index in the split (scene = index // 40, keyframe = index % 40)
+index: 153                  # sample index in the split (scene = index // 40, keyframe = index % 40)
 bev_range: 40.0             # half-size of the BEV panel (m)
 
 hydra:
