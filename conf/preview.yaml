@@ -1,6 +1,7 @@
 # One rendered sample as a PNG: `python scripts/preview.py data=synthetic out=preview.png [split=val index=0]`
 defaults:
   - data: synthetic
+  - model: uad_synthetic    # composed only for ${model.image_size}, which the data config follows
   - override hydra/job_logging: none
   - override hydra/hydra_logging: none
   - _self_

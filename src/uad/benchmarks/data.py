@@ -1,6 +1,6 @@
 """Data benchmark: samples/s of the DataModule at the default synthetic config, and where time goes.
 
-    python -m uad.benchmarks.data [--workers 0 2] [--batches 8] [--warmup 1] [--config conf/data/synthetic.yaml]
+    python -m uad.benchmarks.data [--workers 0 2] [--batches 8] [--warmup 1] [--modes cold warm] [overrides ...]
 
 For each worker count the train loader is iterated for `warmup` batches (workers start) and then
 timed for `batches` batches, twice: `cold` = fresh processes that still simulate every scene they meet
@@ -16,22 +16,18 @@ import argparse
 import time
 from pathlib import Path
 
+from hydra import compose, initialize_config_dir
 from hydra.utils import instantiate
-from omegaconf import OmegaConf
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[3] / "conf" / "data" / "synthetic.yaml"
+CONF_DIR = Path(__file__).resolve().parents[3] / "conf"
 
 
-def load_datamodule(config: str | Path = DEFAULT_CONFIG, num_workers: int = 0, labeler=None, **overrides):
-    """The data config as the training run would build it; `labels` is not resolved here (labeler given)."""
-    cfg = OmegaConf.load(config)
-    cfg.labeler = None
-    for key, value in overrides.items():
-        OmegaConf.update(cfg, key, value)
-    cfg.num_workers = num_workers
-    datamodule = instantiate(cfg)
-    datamodule.labeler = labeler
-    return datamodule
+def load_datamodule(num_workers: int = 0, labeler=None, overrides=(), conf_dir=CONF_DIR):
+    """The data config as a run composes it (conf/preview.yaml: data=synthetic + the model's image
+    size), with `num_workers` set and the labeler given here instead of the `labels` node."""
+    with initialize_config_dir(config_dir=str(conf_dir), version_base="1.3"):
+        cfg = compose("preview", overrides=[*overrides, f"data.num_workers={num_workers}"])
+    return instantiate(cfg.data, labeler=labeler)
 
 
 def time_loader(datamodule, batches: int, warmup: int, warm: bool = False) -> dict:
@@ -45,46 +41,51 @@ def time_loader(datamodule, batches: int, warmup: int, warm: bool = False) -> di
         next(loader)
     dataset = datamodule.dataset("train")
     before = dict(dataset.timings)
-    start, samples = time.perf_counter(), 0
+    start, cpu, samples = time.perf_counter(), time.process_time(), 0
     for _ in range(batches):
         samples += len(next(loader)["meta"])
-    elapsed = time.perf_counter() - start
+    elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
     spent = {k: dataset.timings[k] - before[k] for k in before}
-    return {"samples_per_s": samples / elapsed, "ms_per_sample": 1e3 * elapsed / samples, "spent": spent}
+    return {
+        "samples_per_s": samples / elapsed,
+        "ms_per_sample": 1e3 * elapsed / samples,
+        "cpu_ms_per_sample": 1e3 * cpu / samples,  # this process only: the whole cost with 0 workers
+        "spent": spent,
+    }
 
 
 def benchmark_data(
     workers=(0, 2),
     batches: int = 8,
     warmup: int = 1,
-    config=DEFAULT_CONFIG,
+    overrides=(),
     labeler=None,
     modes=("cold", "warm"),
 ) -> list[dict]:
     rows = []
     for mode in modes:
         for w in workers:
-            result = time_loader(load_datamodule(config, w, labeler), batches, warmup, warm=mode == "warm")
+            result = time_loader(load_datamodule(w, labeler, overrides), batches, warmup, warm=mode == "warm")
             rows.append({"mode": mode, "workers": w, **result})
     return rows
 
 
 def to_markdown(rows: list[dict]) -> str:
+    """One row per (scenes cold/warm, workers); CPU ms and the time split only where the work ran
+    in this process (0 workers)."""
     lines = [
-        "| scenes | workers | samples/s | ms/sample | render | simulate | targets | labels |",
-        "|---|---|---|---|---|---|---|---|",
+        "| scenes | workers | samples/s | wall ms/sample | CPU ms/sample | render | simulate | targets | labels |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         spent, total = r["spent"], max(r["spent"]["total"], 1e-9)
         if spent["samples"]:
-            shares = [f"{100 * spent[k] / total:.0f} %" for k in ("render", "simulate", "targets", "labels")]
+            cells = [f"{r['cpu_ms_per_sample']:.0f}"]
+            cells += [f"{100 * spent[k] / total:.0f} %" for k in ("render", "simulate", "targets", "labels")]
         else:  # the work ran in worker processes
-            shares = ["(in workers)"] * 4
-        lines.append(
-            f"| {r['workers']} | {r['samples_per_s']:.2f} | {r['ms_per_sample']:.0f} | "
-            + " | ".join(shares)
-            + " |"
-        )
+            cells = ["(in workers)"] * 5
+        head = f"| {r['mode']} | {r['workers']} | {r['samples_per_s']:.2f} | {r['ms_per_sample']:.0f} | "
+        lines.append(head + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -93,10 +94,10 @@ def main(argv=None) -> None:
     parser.add_argument("--workers", type=int, nargs="+", default=[0, 2])
     parser.add_argument("--batches", type=int, default=8)
     parser.add_argument("--warmup", type=int, default=1)
-    parser.add_argument("--config", default=str(DEFAULT_CONFIG))
+    parser.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. data.dataset.image_size=[64,112]")
     parser.add_argument("--modes", nargs="+", default=["cold", "warm"], choices=["cold", "warm"])
     args = parser.parse_args(argv)
-    rows = benchmark_data(args.workers, args.batches, args.warmup, args.config, modes=args.modes)
+    rows = benchmark_data(args.workers, args.batches, args.warmup, args.overrides, modes=args.modes)
     print(to_markdown(rows))
 
 

@@ -1,0 +1,48 @@
+"""The machine a benchmark ran on, for the header of every table and the JSON file."""
+
+from __future__ import annotations
+
+import os
+import platform
+from pathlib import Path
+
+import torch
+
+
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def machine_info(device: torch.device) -> dict:
+    """CPU model and cores, GPU name, torch version and threads, and the load when the run started
+    (the CPU numbers of a shared machine mean little without it)."""
+    info = {
+        "cpu": cpu_model(),
+        "cpu_cores": os.cpu_count(),
+        "torch": torch.__version__,
+        "threads": torch.get_num_threads(),
+        "device": str(device),
+        "gpu": torch.cuda.get_device_name(device) if device.type == "cuda" else None,
+        "python": platform.python_version(),
+    }
+    try:
+        info["load_average"] = [round(x, 2) for x in os.getloadavg()]
+    except OSError:
+        info["load_average"] = None
+    return info
+
+
+def header(info: dict) -> str:
+    gpu = info["gpu"] or "no GPU"
+    load = info.get("load_average")
+    load_text = f", load {load[0]:.2f}/{load[1]:.2f}/{load[2]:.2f} (1/5/15 min)" if load else ""
+    return (
+        f"Machine: {info['cpu']} ({info['cpu_cores']} cores), {gpu}, torch {info['torch']}, "
+        f"{info['threads']} threads, device {info['device']}{load_text}"
+    )
