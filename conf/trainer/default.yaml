@@ -15,3 +15,12 @@ log_every_n_steps: 10
 num_sanity_val_steps: 0
 deterministic: false
 enable_progress_bar: true
+accumulate_grad_batches: 1
+# null = the whole split; an int is a number of batches, a float a fraction
+limit_train_batches: null
+limit_val_batches: null
+limit_test_batches: null
+val_check_interval: null
+fast_dev_run: false
+overfit_batches: 0.0
+profiler: null
