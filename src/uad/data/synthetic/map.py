@@ -37,9 +37,17 @@ def _rot(q: int, pts: np.ndarray) -> np.ndarray:
     return pts @ np.array([[c, s], [-s, c]])
 
 
+def _pieces(line: np.ndarray, half: float, piece: float = 12.0) -> list[np.ndarray]:
+    """A road strip cut into overlapping pieces of `piece` metres: the union is the strip, and each
+    piece has a small bounding box (polygon rasterisers test every cell of a polygon's box)."""
+    length = arc_length(line)[-1]
+    starts = np.arange(0.0, max(length - 1e-6, 1e-6), piece)
+    return [_strip(trim(line, max(a - 0.05, 0.0), min(a + piece + 0.05, length)), half) for a in starts]
+
+
 def road_polygons(net: RoadNetwork) -> list[np.ndarray]:
-    """Road surface: one strip per edge (node to node) plus kerb fillets at junction corners."""
-    polys = [_strip(line, ROAD_HALF) for line in net.centerlines]
+    """Road surface: each edge's strip (node to node, in pieces) plus kerb fillets at junction corners."""
+    polys = [p for line in net.centerlines for p in _pieces(line, ROAD_HALF)]
     phi = np.linspace(-0.5 * np.pi, -np.pi, 7)
     c = ROAD_HALF + FILLET
     fillet = np.concatenate(
