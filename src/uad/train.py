@@ -105,7 +105,16 @@ def _finish_wandb(loggers: list) -> None:
 
 @hydra.main(version_base="1.3", config_path=CONFIG_DIR, config_name="train")
 def main(cfg: DictConfig) -> float | None:
-    metrics, _ = train(cfg)
+    try:
+        metrics, _ = train(cfg)
+    except Exception:
+        # Hydra's sweeper runs the remaining jobs and re-raises only the first failure at the end:
+        # keep each job's traceback in its own run dir (scripts/make_tables.py shows the last line)
+        import traceback
+
+        Path(cfg.paths.output_dir).mkdir(parents=True, exist_ok=True)
+        Path(cfg.paths.output_dir, "error.txt").write_text(traceback.format_exc())
+        raise
     # the value a Hydra sweeper optimises: validation L2 (NoAvg) of the final evaluation
     return metrics.get("eval/noavg/l2_avg")
 

@@ -6,13 +6,15 @@
 * `protocol_tables`: the three protocol tables with headings.
 * `command_table`: Avg L2 / Avg Col per command plus overall, with sample counts (Tab. 7).
 * `latex_table`: the booktabs variant of `protocol_table` for the ablation scripts.
-Missing or NaN values print as "-".
+Missing or NaN values print as "-"; a string value prints as is (make_tables.py: "failed", "missing").
+Extra columns (`lead` before the metrics, `trail` after them: {title: one cell per row}) carry an
+ablation's switches and FPS; in `latex_table` their cells are LaTeX source.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 from uad.metrics.aggregate import HORIZONS, PROTOCOL_KEYS, check_protocol
 
@@ -45,19 +47,32 @@ def _columns(rows: Mapping[str, Mapping], protocol: str) -> list[tuple[str, list
 
 
 def _fmt(value, digits: int) -> str:
+    if isinstance(value, str):
+        return value
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "-"
     return f"{float(value):.{digits}f}"
 
 
-def protocol_table(rows: Mapping[str, Mapping], protocol: str = "uniad", digits: int = 2) -> str:
+def protocol_table(
+    rows: Mapping[str, Mapping],
+    protocol: str = "uniad",
+    digits: int = 2,
+    row_header: str = "Method",
+    lead: Mapping[str, Sequence[str]] | None = None,
+    trail: Mapping[str, Sequence[str]] | None = None,
+) -> str:
     """Markdown table, one row per method: {"UAD (ours)": metrics, "Mean-trajectory baseline": ...}."""
     groups = _columns(rows, protocol)
-    head = ["Method"] + [f"{title} {s.replace('avg', 'Avg')}" for title, keys in groups for s in _SUFFIXES]
-    lines = ["| " + " | ".join(head) + " |", "|" + "|".join([":---"] + ["---:"] * (len(head) - 1)) + "|"]
-    for name, metrics in rows.items():
+    lead, trail = dict(lead or {}), dict(trail or {})
+    metric_head = [f"{title} {s.replace('avg', 'Avg')}" for title, keys in groups for s in _SUFFIXES]
+    head = [row_header, *lead, *metric_head, *trail]
+    align = [":---"] + [":---:"] * len(lead) + ["---:"] * (len(metric_head) + len(trail))
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join(align) + "|"]
+    for i, (name, metrics) in enumerate(rows.items()):
         cells = [_fmt(metrics.get(k), digits) for _, keys in groups for k in keys]
-        lines.append("| " + " | ".join([name, *cells]) + " |")
+        extra = [[str(c[i]) for c in lead.values()], [str(c[i]) for c in trail.values()]]
+        lines.append("| " + " | ".join([name, *extra[0], *cells, *extra[1]]) + " |")
     return "\n".join(lines)
 
 
@@ -105,44 +120,58 @@ def latex_table(
     label: str | None = None,
     digits: int = 2,
     bold_best: bool = True,
+    lead: Mapping[str, Sequence[str]] | None = None,
+    trail: Mapping[str, Sequence[str]] | None = None,
 ) -> str:
     """booktabs LaTeX table in the layout of `protocol_table`; the lowest value per column in bold."""
     groups = _columns(rows, protocol)
+    lead, trail = dict(lead or {}), dict(trail or {})
     keys = [k for _, ks in groups for k in ks]
     best = {}
     for k in keys:
-        values = [float(m[k]) for m in rows.values() if m.get(k) is not None and not math.isnan(float(m[k]))]
+        values = [float(m[k]) for m in rows.values() if _number(m.get(k))]
         best[k] = round(min(values), digits) if values else None
-    spec = "l|" + "|".join("cccc" for _ in groups)
+    spec = "l|" + "c" * len(lead) + "|" * bool(lead) + "|".join("cccc" for _ in groups) + "|c" * len(trail)
     lines = [r"\begin{table}[t]", r"\centering"]
     if caption:
         lines.append(rf"\caption{{{caption}}}")
     lines += [
         rf"\begin{{tabular}}{{{spec}}}",
         r"\toprule",
-        rf"\multirow{{2}}{{*}}{{{_tex(row_header)}}} & "
-        + " & ".join(rf"\multicolumn{{4}}{{c}}{{{_tex(title)} $\downarrow$}}" for title, _ in groups)
+        " & ".join(
+            [rf"\multirow{{2}}{{*}}{{{_tex(h)}}}" for h in [row_header, *lead]]
+            + [rf"\multicolumn{{4}}{{c}}{{{_tex(title)} $\downarrow$}}" for title, _ in groups]
+            + [rf"\multirow{{2}}{{*}}{{{_tex(h)}}}" for h in trail]
+        )
         + r" \\",
-        " & " + " & ".join("1s & 2s & 3s & Avg." for _ in groups) + r" \\",
+        " & " * (1 + len(lead))
+        + " & ".join("1s & 2s & 3s & Avg." for _ in groups)
+        + " &" * len(trail)
+        + r" \\",
         r"\midrule",
     ]
-    for name, metrics in rows.items():
+    for i, (name, metrics) in enumerate(rows.items()):
         cells = []
         for k in keys:
             text = _fmt(metrics.get(k), digits)
             is_best = (
                 bold_best
-                and text != "-"
+                and _number(metrics.get(k))
                 and best[k] is not None
                 and round(float(metrics[k]), digits) == best[k]
             )
             cells.append(rf"\textbf{{{text}}}" if is_best and len(rows) > 1 else text)
-        lines.append(" & ".join([_tex(name), *cells]) + r" \\")
+        extra = [[str(c[i]) for c in lead.values()], [str(c[i]) for c in trail.values()]]
+        lines.append(" & ".join([_tex(name), *extra[0], *cells, *extra[1]]) + r" \\")
     lines += [r"\bottomrule", r"\end{tabular}"]
     if label:
         lines.append(rf"\label{{{label}}}")
     lines.append(r"\end{table}")
     return "\n".join(lines) + "\n"
+
+
+def _number(value) -> bool:
+    return value is not None and not isinstance(value, str) and not math.isnan(float(value))
 
 
 def _tex(text: str) -> str:

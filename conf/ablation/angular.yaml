@@ -1,0 +1,16 @@
+# @package _global_
+# Ablation on the angular design (Tab. 6) — 2 rows, one sweep job each.
+# paper scale: python train.py -m ablation=angular trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
+# CPU scale:   python train.py -m ablation=angular experiment=synthetic
+# then:        python scripts/make_tables.py <the printed multirun dir>
+# model.angular=false: BEV cells act as the sectors (objectness per cell, ego queries on BEV tokens).
+defaults:
+  - override /experiment: uad_base
+
+# multiruns land in logs/train/ablation-angular-<experiment>/multiruns/<time>/<job number>
+run_name: ablation-angular-${hydra:runtime.choices.experiment}
+
+hydra:
+  sweeper:
+    params:
+      +rows/angular: none,angular

@@ -1,0 +1,17 @@
+# @package _global_
+# Ablation on backbones and pre-trained weights — 6 rows, one sweep job each.
+# paper scale: python train.py -m ablation=backbone trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
+# CPU scale:   python train.py -m ablation=backbone experiment=synthetic
+# then:        python scripts/make_tables.py <the printed multirun dir>
+# Weights from local files <model.backbone.weights_dir>/<name>_<pretrained>.pth (never downloaded);
+# a missing file fails that job and its cell reads 'failed'. pretrained=none trains every stage.
+defaults:
+  - override /experiment: uad_base
+
+# multiruns land in logs/train/ablation-backbone-<experiment>/multiruns/<time>/<job number>
+run_name: ablation-backbone-${hydra:runtime.choices.experiment}
+
+hydra:
+  sweeper:
+    params:
+      +rows/backbone: r50_none,r50_imagenet,r101_none,r101_imagenet,r101_coco,r101_nuimages

@@ -1,0 +1,16 @@
+# @package _global_
+# Ablation on direction-aware learning (Tab. 5) — 3 rows, one sweep job each.
+# paper scale: python train.py -m ablation=direction trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
+# CPU scale:   python train.py -m ablation=direction experiment=synthetic
+# then:        python scripts/make_tables.py <the printed multirun dir>
+# none: no rotated views, no consistency; augment: rotations 90/180/270; + consistency loss.
+defaults:
+  - override /experiment: uad_base
+
+# multiruns land in logs/train/ablation-direction-<experiment>/multiruns/<time>/<job number>
+run_name: ablation-direction-${hydra:runtime.choices.experiment}
+
+hydra:
+  sweeper:
+    params:
+      +rows/direction: none,augment,augment_consistency

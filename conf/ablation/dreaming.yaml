@@ -1,0 +1,16 @@
+# @package _global_
+# Ablation on the dreaming decoder (Tab. 4) — 4 rows, one sweep job each.
+# paper scale: python train.py -m ablation=dreaming trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
+# CPU scale:   python train.py -m ablation=dreaming experiment=synthetic
+# then:        python scripts/make_tables.py <the printed multirun dir>
+# Circular update x dreaming loss (model.decoder.circular_update, model.loss.drm).
+defaults:
+  - override /experiment: uad_base
+
+# multiruns land in logs/train/ablation-dreaming-<experiment>/multiruns/<time>/<job number>
+run_name: ablation-dreaming-${hydra:runtime.choices.experiment}
+
+hydra:
+  sweeper:
+    params:
+      +rows/dreaming: none,circular,dreaming_loss,both

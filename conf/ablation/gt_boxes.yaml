@@ -1,0 +1,16 @@
+# @package _global_
+# Ablation on 2D object boxes in pretext label generation — 4 rows, one sweep job each.
+# paper scale: python train.py -m ablation=gt_boxes trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
+# CPU scale:   python train.py -m ablation=gt_boxes experiment=synthetic
+# then:        python scripts/make_tables.py <the printed multirun dir>
+# Pseudo = the experiment's detector (cached GroundingDINO / simulated); GT = detector=gt2d.
+defaults:
+  - override /experiment: uad_base
+
+# multiruns land in logs/train/ablation-gt_boxes-<experiment>/multiruns/<time>/<job number>
+run_name: ablation-gt_boxes-${hydra:runtime.choices.experiment}
+
+hydra:
+  sweeper:
+    params:
+      +rows/gt_boxes: r50_pseudo,r50_gt,r101_pseudo,r101_gt

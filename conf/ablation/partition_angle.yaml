@@ -1,0 +1,16 @@
+# @package _global_
+# Ablation on the partition angle — 6 rows, one sweep job each.
+# paper scale: python train.py -m ablation=partition_angle trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
+# CPU scale:   python train.py -m ablation=partition_angle experiment=synthetic
+# then:        python scripts/make_tables.py <the printed multirun dir>
+# theta in degrees (K = 360 / theta); FPS measured by make_tables with the latency benchmark.
+defaults:
+  - override /experiment: uad_base
+
+# multiruns land in logs/train/ablation-partition_angle-<experiment>/multiruns/<time>/<job number>
+run_name: ablation-partition_angle-${hydra:runtime.choices.experiment}
+
+hydra:
+  sweeper:
+    params:
+      +rows/partition_angle: theta_1,theta_2,theta_4,theta_8,theta_15,theta_30

@@ -1,0 +1,16 @@
+# @package _global_
+# Ablation on the settings of ROI generation — 6 rows, one sweep job each.
+# paper scale: python train.py -m ablation=roi trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
+# CPU scale:   python train.py -m ablation=roi experiment=synthetic
+# then:        python scripts/make_tables.py <the printed multirun dir>
+# Confidence threshold x prompt words x rule filter of the pretext labeler (labels.*).
+defaults:
+  - override /experiment: uad_base
+
+# multiruns land in logs/train/ablation-roi-<experiment>/multiruns/<time>/<job number>
+run_name: ablation-roi-${hydra:runtime.choices.experiment}
+
+hydra:
+  sweeper:
+    params:
+      +rows/roi: vehicle,vehicle_pedestrian,all_prompts,rule_filter,conf_0_30,conf_0_40

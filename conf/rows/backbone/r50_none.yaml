@@ -1,0 +1,4 @@
+# @package _global_
+# backbone table: resnet50, no pre-training (random init, every stage trained)
+model:
+  backbone: {name: resnet50, pretrained: none, frozen_stages: -1, norm_eval: false}

@@ -1,0 +1,4 @@
+# @package _global_
+# direction-threshold table: delta = 2.0 m
+model:
+  delta: 2.0

@@ -1,0 +1,4 @@
+# @package _global_
+# partition-angle table: theta = 8 deg (K = 45)
+model:
+  theta: 8.0
