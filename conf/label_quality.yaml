@@ -26,3 +26,4 @@ prompts: [vehicle, pedestrian, barrier]
 thresholds: [0.30, 0.35, 0.40]
 # a GT object counts as visible when one of its 2D boxes is visible by more than this fraction
 min_visible: 0.0
+seed: 42  # the data config's shuffling seed reads it

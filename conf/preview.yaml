@@ -16,3 +16,4 @@ hydra:
   output_subdir: null       # no .hydra/ folder, no run directory: the PNG is the only output
   run:
     dir: .
+seed: 42  # the data config's shuffling seed reads it

@@ -24,3 +24,4 @@ cache_dir: ${paths.data_dir}/cache/roi/${hydra:runtime.choices.data}-${hydra:run
 limit: null
 # samples per detector forward (each brings all its cameras)
 batch_size: 2
+seed: 42  # the data config's shuffling seed reads it

@@ -22,3 +22,4 @@ val_batch_size: null        # null = batch_size
 num_workers: 4              # DataLoader workers per device (JPEG decoding dominates)
 pin_memory: true            # nuScenes runs on GPUs
 persistent_workers: true    # keep workers (and the index they share) across epochs
+seed: ${seed}                # shuffling order of the train split, a function of (seed, epoch)

@@ -25,3 +25,4 @@ val_batch_size: null        # null = batch_size
 num_workers: 2              # DataLoader workers (each simulates and renders on one thread)
 pin_memory: false           # true when training on a GPU
 persistent_workers: true    # keep workers (and their scene caches) across epochs
+seed: ${seed}                # shuffling order of the train split, a function of (seed, epoch)

@@ -22,7 +22,7 @@ def fit_baseline(datamodule):
     """Per-command mean trajectory of the train split, from its targets alone (no images)."""
     from uad.metrics import MeanTrajectoryBaseline
 
-    dataset = datamodule.dataset(split=datamodule.train_split, labeler=None)
+    dataset = datamodule.dataset_fn(split=datamodule.splits["train"], labeler=None)
     traj, mask, command = dataset.trajectory_targets()  # (S, T, 2), (S, T), (S,)
     targets = {"gt_traj": traj, "gt_traj_mask": mask, "command": command}
     return MeanTrajectoryBaseline(num_steps=traj.shape[1]).fit([targets])

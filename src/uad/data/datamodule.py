@@ -14,7 +14,7 @@ import random
 import lightning as L
 import numpy as np
 import torch
-from torch.utils.data import DataLoader
+from torch.utils.data import DataLoader, Sampler
 
 from uad.data.batch import collate
 
@@ -25,6 +25,24 @@ def seed_worker(worker_id: int) -> None:
     seed = torch.initial_seed() % 2**32
     np.random.seed(seed)  # noqa: NPY002 (seeds the legacy global RNG for libraries that read it)
     random.seed(seed)
+
+
+class EpochSeededSampler(Sampler[int]):
+    """Shuffles with a generator seeded by (seed, epoch), not by the global RNG: a run resumed from a
+    checkpoint draws exactly the batches the uninterrupted run would (Lightning calls set_epoch)."""
+
+    def __init__(self, length: int, seed: int = 0):
+        self.length, self.seed, self.epoch = length, int(seed), 0
+
+    def set_epoch(self, epoch: int) -> None:
+        self.epoch = int(epoch)
+
+    def __iter__(self):
+        generator = torch.Generator().manual_seed(self.seed * 100_003 + self.epoch)
+        return iter(torch.randperm(self.length, generator=generator).tolist())
+
+    def __len__(self) -> int:
+        return self.length
 
 
 class UADDataModule(L.LightningDataModule):
@@ -40,6 +58,7 @@ class UADDataModule(L.LightningDataModule):
         train_split: str = "train",
         val_split: str = "val",
         test_split: str = "test",
+        seed: int = 0,
     ):
         super().__init__()
         if not callable(dataset):
@@ -56,6 +75,7 @@ class UADDataModule(L.LightningDataModule):
         self.pin_memory, self.persistent_workers = bool(pin_memory), bool(persistent_workers)
         self.splits = {"train": train_split, "val": val_split, "test": test_split}
         self.datasets: dict = {}
+        self.seed = int(seed)
 
     def dataset(self, role: str):
         """The dataset for a role ('train', 'val', 'test'), built on first use."""
@@ -70,10 +90,11 @@ class UADDataModule(L.LightningDataModule):
 
     def _loader(self, role: str, shuffle: bool, batch_size: int) -> DataLoader:
         workers = self.num_workers
+        dataset = self.dataset(role)
         return DataLoader(
-            self.dataset(role),
+            dataset,
             batch_size=batch_size,
-            shuffle=shuffle,
+            sampler=EpochSeededSampler(len(dataset), self.seed) if shuffle else None,
             num_workers=workers,
             collate_fn=collate,
             pin_memory=self.pin_memory,

@@ -125,6 +125,18 @@ class NuScenesDataset(torch.utils.data.Dataset):
     def __len__(self) -> int:
         return len(self.keyframes)
 
+    def trajectory_targets(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """GT trajectories [S, T, 2], masks [S, T] and commands [S] of the split from the index alone
+        (no images): what the mean-trajectory baseline is fitted on."""
+        ends = self.index["scene_start"][self.index["scene"][self.keyframes] + 1]
+        pairs = [
+            future_trajectory(self.index["lidar2global"], int(k), int(e))
+            for k, e in zip(self.keyframes, ends)
+        ]
+        traj = torch.from_numpy(np.stack([p[0] for p in pairs])).float()
+        mask = torch.from_numpy(np.stack([p[1] for p in pairs])).float()
+        return traj, mask, command_from_trajectory(traj, mask)
+
     def __getitem__(self, i: int) -> dict:
         ix = self.index
         k = int(self.keyframes[i])

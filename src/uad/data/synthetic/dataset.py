@@ -178,6 +178,18 @@ class SyntheticTownDataset(Dataset):
         self.timings["samples"] += 1
         return sample
 
+    def trajectory_targets(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """GT trajectories [S, T, 2], masks [S, T] and commands [S] of the whole split, without
+        rendering (simulation only): what the mean-trajectory baseline is fitted on."""
+        trajs, masks = [], []
+        for index in range(len(self)):
+            scene_index, frame = self.locate(index)
+            traj, mask = targets.trajectory(self.scene(scene_index), frame)
+            trajs.append(traj)
+            masks.append(mask)
+        traj, mask = torch.stack(trajs), torch.stack(masks)
+        return traj, mask, command_from_trajectory(traj, mask)
+
     def annotations(self, index: int, rasters: bool = False) -> dict:
         """The simulation-only part of a sample (no pixels): trajectory, command, status, 3D boxes, meta;
         with `rasters` also occupancy and the road boundary."""
