@@ -65,7 +65,7 @@ class UADLitModule(L.LightningModule):
         if not torch.isfinite(total):
             values = ", ".join(f"{k}={float(v):.4g}" for k, v in terms.items())
             raise FloatingPointError(
-                f"non-finite training loss {float(total)} at global step {self.global_step} "
+                f"non-finite training loss {float(total.detach())} at global step {self.global_step} "
                 f"(epoch {self.current_epoch}, batch {batch_idx}); terms: {values}"
             )
         batch_size = batch["gt_traj"].shape[0]

@@ -1,0 +1,281 @@
+"""The experiment framework end to end: composition, fast_dev_run of every experiment, DDP on 2 CPU
+processes, multirun run dirs, kill + resume, eval == train-time metrics, wandb offline, bad values."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import torch
+from hydra.utils import instantiate
+from omegaconf import OmegaConf
+
+from train_helpers import REPO, TINY, compose_cfg, run_script
+from uad.eval import evaluate
+from uad.lit import UADLitModule
+from uad.train import train
+
+EXPERIMENTS = sorted(p.stem for p in (REPO / "conf" / "experiment").glob("*.yaml"))
+NO_DOWNLOAD = ["data=synthetic", "model.backbone.pretrained=none"]
+
+
+def test_every_experiment_composes_and_instantiates(tmp_path):
+    assert {"synthetic", "uad_base", "uad_tiny", "uad_r50"} <= set(EXPERIMENTS)
+    for name in EXPERIMENTS:
+        # no weight files on CI: the nuScenes experiments start from ImageNet weights on disk
+        overrides = [f"experiment={name}"] + ([] if name == "synthetic" else NO_DOWNLOAD)
+        cfg = compose_cfg("train", overrides, tmp_path / name)
+        datamodule = instantiate(cfg.data)
+        assert datamodule.labeler.grid.size == cfg.model.bev_size
+        lit = UADLitModule(
+            model=OmegaConf.to_container(cfg.model, resolve=True), optimizer=instantiate(cfg.optimizer)
+        )
+        assert lit.model.config.bev_size == cfg.model.bev_size
+    nuscenes = compose_cfg("train", ["experiment=uad_base"], tmp_path / "nus")
+    assert nuscenes.data.dataset._target_.endswith("NuScenesDataset") and nuscenes.model.bev_size == 200
+
+
+@pytest.mark.parametrize(
+    "group,choices",
+    [
+        ("trainer", ["default", "cpu", "ddp_sim"]),
+        ("logger", ["tensorboard", "csv", "wandb", "many"]),
+    ],
+)
+def test_trainer_and_logger_groups_instantiate(tmp_path, monkeypatch, group, choices):
+    from uad.instantiate import instantiate_callbacks, instantiate_loggers
+
+    monkeypatch.setenv("WANDB_MODE", "offline")
+    for choice in choices:
+        cfg = compose_cfg("train", [f"{group}={choice}"], tmp_path / choice)
+        if group == "trainer":
+            trainer = instantiate(cfg.trainer, callbacks=instantiate_callbacks(cfg.callbacks), logger=False)
+            assert trainer.num_devices == cfg.trainer.devices
+        else:
+            assert len(instantiate_loggers(cfg.logger)) == (3 if choice == "many" else 1)
+    for gpu_choice in ("gpu", "ddp"):  # compose only: no GPU here
+        assert (
+            compose_cfg("train", [f"trainer={gpu_choice}"], tmp_path / gpu_choice).trainer.accelerator
+            == "gpu"
+        )
+
+
+def test_bad_config_value_is_named(tmp_path):
+    cfg = compose_cfg("train", ["model.theta=7"], tmp_path)
+    with pytest.raises(ValueError, match="theta=7"):
+        train(cfg)
+
+
+def test_non_finite_loss_names_step_and_terms(tmp_path):
+    from uad.model.example_batch import example_batch
+
+    cfg = compose_cfg("train", TINY, tmp_path)
+    lit = UADLitModule(model=OmegaConf.to_container(cfg.model, resolve=True))
+    batch = example_batch(batch_size=2, image_hw=(64, 112), bev_size=16)
+    batch["gt_traj"][0, 0, 0] = float("nan")
+    with pytest.raises(
+        FloatingPointError, match=r"non-finite training loss .* global step 0 .*terms: .*imi=nan"
+    ):
+        lit.training_step(batch, 0)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("experiment", EXPERIMENTS)
+def test_every_experiment_fast_dev_run(tmp_path, experiment):
+    # the experiment's architecture (backbone, depth, switches) at a CPU-sized input and BEV grid
+    shrink = [
+        "model.image_size=[64,112]",
+        "model.bev_size=16",
+        "model.theta=30",
+        "data.dataset.num_scenes.train=1",
+        "data.dataset.num_scenes.val=1",
+        "data.dataset.queue_length=2",
+    ]
+    extra = (
+        []
+        if experiment == "synthetic"
+        else ["data=synthetic", "detector=simulated", "model.encoder.layers=1"]
+    )
+    cfg = compose_cfg("train", [f"experiment={experiment}", "debug=fast_dev_run", *extra, *shrink], tmp_path)
+    metrics, _ = train(cfg)
+    assert math.isfinite(metrics["train/loss"])
+
+
+@pytest.fixture(scope="module")
+def trained_run(tmp_path_factory):
+    """One tiny in-process training run with evaluation: (metrics, objects, run dir)."""
+    out = tmp_path_factory.mktemp("trained") / "run"
+    cfg = compose_cfg("train", ["experiment=synthetic", *TINY, "logger=csv", "trainer.max_epochs=2"], out)
+    metrics, objects = train(cfg)
+    return metrics, objects, out
+
+
+@pytest.mark.slow
+def test_train_writes_checkpoints_config_tables_and_figures(trained_run):
+    metrics, objects, out = trained_run
+    assert (out / "checkpoints" / "last.ckpt").is_file()
+    assert (out / "config_resolved.yaml").is_file() and (out / "objectness_pr_roc.png").is_file()
+    tables = (out / "tables.md").read_text()
+    for heading in (
+        "NoAvg",
+        "TemAvg",
+        "BEV-Planner",
+        "Per command",
+        "Mean-trajectory baseline",
+        "UAD (ours)",
+    ):
+        assert heading in tables
+    rows = json.loads((out / "metrics.json").read_text())
+    assert set(rows) == {"UAD (ours)", "Mean-trajectory baseline"}
+    logged = (out / "csv" / "metrics.csv").read_text().splitlines()[0].split(",")
+    for key in (
+        "train/loss",
+        "train/imi",
+        "train/spat",
+        "train/drm",
+        "train/dir",
+        "train/cons",
+        "val/noavg/l2_avg",
+    ):
+        assert key in logged
+    assert any(k.startswith("lr-") for k in logged)
+    checkpoint = torch.load(out / "checkpoints" / "last.ckpt", map_location="cpu", weights_only=False)
+    assert checkpoint["hyper_parameters"]["model"]["bev_size"] == 16
+
+
+@pytest.mark.slow
+def test_eval_reproduces_train_time_metrics_and_refuses_other_models(trained_run, tmp_path):
+    metrics, objects, out = trained_run
+    best = objects["trainer"].checkpoint_callback.best_model_path
+    cfg = compose_cfg("eval", ["experiment=synthetic", *TINY, f"ckpt_path={best}"], tmp_path / "eval")
+    rows, _ = evaluate(cfg)
+    for key, value in rows["UAD (ours)"].items():
+        if "objectness" in key:
+            continue
+        assert value == pytest.approx(objects["rows"]["UAD (ours)"][key], rel=1e-5, abs=1e-6, nan_ok=True), (
+            key
+        )
+    assert (tmp_path / "eval" / "metrics.json").is_file() and (tmp_path / "eval" / "tables.md").is_file()
+    other = compose_cfg(
+        "eval",
+        ["experiment=synthetic", *TINY, "model.theta=45", "model.decoder.window=2", f"ckpt_path={best}"],
+        tmp_path / "eval2",
+    )
+    with pytest.raises(
+        ValueError, match=r"(?s)model\.decoder\.window: checkpoint=1 config=2.*model\.theta: checkpoint=30"
+    ):
+        evaluate(other)
+
+
+@pytest.mark.slow
+def test_wandb_offline_writes_a_run(tmp_path, monkeypatch):
+    monkeypatch.setenv("WANDB_MODE", "offline")
+    monkeypatch.setenv("WANDB_SILENT", "true")
+    cfg = compose_cfg(
+        "train",
+        ["experiment=synthetic", *TINY, "logger=wandb", "evaluate=false", "baseline=false"],
+        tmp_path / "run",
+    )
+    train(cfg)
+    runs = list((tmp_path / "run" / "wandb").glob("offline-run-*"))
+    assert len(runs) == 1 and any(runs[0].glob("*.wandb"))
+
+
+def _cli(tmp_path: Path, *extra: str) -> list[str]:
+    return [
+        "train.py",
+        "experiment=synthetic",
+        *TINY,
+        "logger=csv",
+        f"paths.log_dir={tmp_path / 'logs'}",
+        *extra,
+    ]
+
+
+@pytest.mark.slow
+def test_ddp_sim_trains_and_evaluates_in_two_processes(tmp_path):
+    run_dir = tmp_path / "ddp"
+    result = run_script(_cli(tmp_path, "trainer=ddp_sim", f"hydra.run.dir={run_dir}"), REPO)
+    assert result.returncode == 0, result.stderr[-3000:]
+    log = result.stdout + result.stderr
+    assert "Starting with 2 processes" in log
+    rows = json.loads((run_dir / "metrics.json").read_text())
+    # 1 val scene, limit 2 batches of 2 per rank, 2 ranks: the metrics saw 8 samples
+    assert rows["UAD (ours)"]["noavg/n"] == 8
+    assert (
+        sorted(p.name for p in tmp_path.iterdir()) == ["ddp", "logs"]
+        and not (tmp_path / "logs").exists()
+        or not any((tmp_path / "logs").rglob("metrics.json"))
+    )
+
+
+@pytest.mark.slow
+def test_multirun_of_ddp_jobs_keeps_each_job_in_its_own_dir(tmp_path):
+    sweep = tmp_path / "sweep"
+    args = _cli(tmp_path, "trainer=ddp_sim", "evaluate=false", "baseline=false", f"hydra.sweep.dir={sweep}")
+    result = run_script(["train.py", "-m", *args[1:], "seed=1,2"], REPO)
+    assert result.returncode == 0, result.stderr[-3000:]
+    jobs = sorted(p for p in sweep.iterdir() if p.is_dir() and p.name != ".hydra")
+    assert [p.name for p in jobs] == ["0", "1"]
+    for job in jobs:
+        assert (job / "checkpoints" / "last.ckpt").is_file() and (job / "csv" / "metrics.csv").is_file()
+    assert not (tmp_path / "logs").exists() or not any((tmp_path / "logs").rglob("last.ckpt"))
+
+
+def _final_weights(run_dir: Path) -> dict:
+    return torch.load(run_dir / "checkpoints" / "last.ckpt", map_location="cpu", weights_only=False)
+
+
+@pytest.mark.slow
+def test_killed_run_resumes_from_last_to_the_uninterrupted_result(tmp_path):
+    common = [
+        "trainer.max_epochs=3",
+        "trainer.limit_train_batches=3",
+        "evaluate=false",
+        "baseline=false",
+        "trainer.check_val_every_n_epoch=10",
+        "callbacks.visualization=null",
+    ]
+    straight = tmp_path / "straight"
+    result = run_script(_cli(tmp_path, *common, f"hydra.run.dir={straight}"), REPO)
+    assert result.returncode == 0, result.stderr[-3000:]
+
+    killed = tmp_path / "killed"
+    ckpt = killed / "checkpoints" / "last.ckpt"
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.Popen(
+        [sys.executable, *_cli(tmp_path, *common, f"hydra.run.dir={killed}")],
+        cwd=REPO,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.time() + 600
+    while time.time() < deadline and proc.poll() is None:  # kill once epoch 0's checkpoint is complete
+        if ckpt.is_file():
+            try:
+                if torch.load(ckpt, map_location="cpu", weights_only=False)["epoch"] == 0:
+                    break
+            except Exception:  # still being written
+                pass
+        time.sleep(0.2)
+    assert proc.poll() is None, "the run ended before it could be killed"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert torch.load(ckpt, map_location="cpu", weights_only=False)["global_step"] < 9
+
+    resumed = run_script(
+        _cli(tmp_path, *common, f"ckpt_path={killed}", f"hydra.run.dir={tmp_path / 'resumed'}"), REPO
+    )
+    assert resumed.returncode == 0, resumed.stderr[-3000:]
+    a, b = _final_weights(straight), _final_weights(killed)
+    assert a["global_step"] == b["global_step"] == 9
+    for key, value in a["state_dict"].items():
+        assert torch.equal(value, b["state_dict"][key]), key
