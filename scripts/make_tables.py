@@ -39,14 +39,19 @@ class Job:
 
 
 class Status(dict):
-    """A row without numbers: every metric cell reads the status; sample counts stay blank."""
+    """A row without numbers: every metric cell reads the status; sample counts (a property of the
+    split, the same for every job) come from a job that finished, for headers that show them."""
 
-    def __init__(self, status: str):
+    def __init__(self, status: str, counts: dict | None = None):
         super().__init__()
-        self.status = status
+        self.status, self.counts = status, counts or {}
 
     def get(self, key, default=None):
-        return None if key.rsplit("/", 1)[-1].startswith("n") else self.status
+        return self.counts.get(key) if _is_count(key) else self.status
+
+
+def _is_count(key: str) -> bool:
+    return key.rsplit("/", 1)[-1].startswith("n")
 
 
 def find_jobs(multirun: Path) -> tuple[Table, dict[str, Job]]:
@@ -117,12 +122,17 @@ def measure_fps(job: Job, device: str, iters: int) -> float:
     return 1000.0 / total_ms
 
 
-def row_metrics(job: Job | None, keep=NOAVG_KEYS) -> dict:
+def row_metrics(job: Job | None, keep=NOAVG_KEYS, counts: dict | None = None) -> dict:
     if job is None:
-        return Status("missing")
+        return Status("missing", counts)
     if job.metrics is None:
-        return Status("failed")
+        return Status("failed", counts)
     return {k: v for k, v in job.metrics[MODEL_ROW].items() if k.startswith(keep)}
+
+
+def sample_counts(jobs: dict[str, Job]) -> dict:
+    done = next((j.metrics[MODEL_ROW] for j in jobs.values() if j.metrics), {})
+    return {k: v for k, v in done.items() if _is_count(k)}
 
 
 def render(table: Table, jobs: dict[str, Job], fps: dict[str, str], baseline: bool) -> tuple[str, str]:
@@ -138,7 +148,8 @@ def render(table: Table, jobs: dict[str, Job], fps: dict[str, str], baseline: bo
         lead = {h: [*c, ""] for h, c in lead.items()}
         trail = {h: [*c, "-"] for h, c in trail.items()}
     if table.layout == "command":
-        rows = {r.name: row_metrics(jobs.get(r.key), keep=("",)) for r in table.rows}
+        counts = sample_counts(jobs)
+        rows = {r.name: row_metrics(jobs.get(r.key), ("",), counts) for r in table.rows}
         if baseline and base is not None:
             rows[BASELINE_ROW] = base
         md = command_table(rows)

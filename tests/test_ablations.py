@@ -1,0 +1,246 @@
+"""Ablation multiruns: every table's jobs compose to exactly its rows; make_tables lays a sweep out."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
+from omegaconf import OmegaConf
+
+from train_helpers import REPO, TINY, run_script
+from uad import CONFIG_DIR
+from uad.ablations import TABLES, table_of
+from uad.evaluation import BASELINE_ROW, MODEL_ROW
+
+CONF = Path(CONFIG_DIR)
+# keys that follow a row's value by interpolation or by the row's config-group choice
+GROUP_NODES = {"model": ("model",), "detector": ("detector",)}
+
+
+def _make_tables():
+    spec = importlib.util.spec_from_file_location("make_tables", REPO / "scripts" / "make_tables.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["make_tables"] = module  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+def _flat(node, prefix="") -> dict:
+    if isinstance(node, dict):
+        out = {}
+        for k, v in node.items():
+            out.update(_flat(v, f"{prefix}{k}."))
+        return out or {prefix[:-1]: {}}
+    return {prefix[:-1]: node}
+
+
+def _compose(overrides):
+    cfg = compose("train", overrides=overrides, return_hydra_config=True)
+    choices = dict(cfg.hydra.runtime.choices)
+    sweep = dict(cfg.hydra.sweeper.params)
+    plain = OmegaConf.to_container(cfg, resolve=False)
+    del plain["hydra"]
+    return cfg, choices, sweep, _flat(plain)
+
+
+@pytest.mark.parametrize("name", list(TABLES))
+def test_ablation_file_sweeps_exactly_the_tables_rows(name):
+    table = table_of(name)
+    text = (CONF / "ablation" / f"{name}.yaml").read_text()
+    assert text.startswith("# @package _global_\n")
+    assert f"python train.py -m ablation={name}" in text  # the command that runs it
+    params = yaml.safe_load(text)["hydra"]["sweeper"]["params"]
+    assert params == {f"+rows/{name}": ",".join(r.key for r in table.rows)}
+    files = sorted(p.stem for p in (CONF / "rows" / name).glob("*.yaml"))
+    assert files == sorted(r.key for r in table.rows)
+    for row in table.rows:
+        assert len(row.cells) == len(table.header), (name, row.key)
+
+
+@pytest.mark.parametrize("experiment", [None, "synthetic"])
+def test_every_job_composes_to_its_row(experiment):
+    """Compose each job as the sweep would; the values that differ from the table's base are the row's."""
+    extra = [f"experiment={experiment}"] if experiment else []
+    GlobalHydra.instance().clear()
+    counts = {}
+    with initialize_config_dir(CONFIG_DIR, version_base="1.3"):
+        for name, table in TABLES.items():
+            _, base_choices, _, base = _compose([f"ablation={name}", *extra])
+            assert base_choices["experiment"] == (experiment or "uad_base")
+            jobs = {}
+            for row in table.rows:
+                cfg, choices, _, flat = _compose([f"ablation={name}", f"+rows/{name}={row.key}", *extra])
+                for key, value in row.values.items():
+                    got = OmegaConf.select(cfg, key)
+                    got = OmegaConf.to_container(got) if OmegaConf.is_config(got) else got
+                    assert got == value, f"{name}/{row.key}: {key}={got!r}, the table says {value!r}"
+                for group, option in row.groups.items():
+                    assert choices[group] == option, f"{name}/{row.key}: {group}={choices[group]}"
+                allowed = [k for k in row.values] + [n for g in row.groups for n in GROUP_NODES[g]]
+                changed = {k for k in set(flat) | set(base) if flat.get(k, "?") != base.get(k, "?")}
+                stray = sorted(
+                    k for k in changed if not any(k == a or k.startswith(a + ".") for a in allowed)
+                )
+                assert not stray, f"{name}/{row.key} changes keys outside its row: {stray}"
+                jobs[row.key] = {k: flat.get(k) for k in changed}
+            assert len({json.dumps(v, sort_keys=True, default=str) for v in jobs.values()}) == len(table.rows)
+            counts[name] = len(jobs)
+    assert counts == {
+        "main": 3, "losses": 6, "dreaming": 4, "direction": 3, "angular": 2, "scenes": 2,
+        "partition_angle": 6, "delta": 5, "backbone": 6, "gt_boxes": 4, "roi": 6, "resolution": 3,
+    }  # fmt: skip
+
+
+def _metrics(l2: float, col: float) -> dict:
+    """A metrics.json row: every protocol, horizon and command with the given numbers."""
+    row = {}
+    for prefix in ("", "straight/", "left/", "right/"):
+        for proto in ("noavg", "temavg", "bevplanner"):
+            for s in ("1s", "2s", "3s", "avg"):
+                row[f"{prefix}{proto}/l2_{s}"] = l2
+                row[f"{prefix}{proto}/col_{s}"] = col + (proto == "bevplanner")
+                if proto == "bevplanner":
+                    row[f"{prefix}{proto}/int_{s}"] = 0.5
+            row[f"{prefix}{proto}/n"] = 10.0
+    return row
+
+
+def _job(root: Path, num: int, override: str, metrics: dict | None, error: str = "") -> None:
+    job = root / str(num)
+    (job / ".hydra").mkdir(parents=True)
+    (job / ".hydra" / "overrides.yaml").write_text(yaml.safe_dump([override, "experiment=synthetic"]))
+    if metrics is not None:
+        (job / "metrics.json").write_text(json.dumps(metrics))
+    if error:
+        (job / "error.txt").write_text(f"Traceback (most recent call last):\n{error}\n")
+
+
+def test_make_tables_marks_failed_and_missing_rows(tmp_path):
+    mt = _make_tables()
+    _job(tmp_path, 0, "+rows/losses=imi", {MODEL_ROW: _metrics(3.25, 0.5), BASELINE_ROW: _metrics(9.0, 2.0)})
+    _job(tmp_path, 1, "+rows/losses=all", None, "RuntimeError: loss is nan at step 7")
+    path = mt.main([str(tmp_path), "--baseline"])
+    md = path.read_text()
+    lines = {
+        ln.split("|")[1].strip(): ln for ln in md.splitlines() if ln.startswith("| ") and "---" not in ln
+    }
+    assert [k for k in lines if k.isdigit()] == [
+        "1",
+        "2",
+        "3",
+        "4",
+        "5",
+        "6",
+    ]  # the paper's six rows, in order
+    assert "3.25" in lines["1"] and "failed" not in lines["1"]
+    assert lines["6"].count("failed") == 8 and lines["2"].count("missing") == 8
+    assert "9.00" in lines[BASELINE_ROW]
+    assert "RuntimeError: loss is nan at step 7" in md
+    tex = (tmp_path / "tables.tex").read_text()
+    assert r"\label{tab:ablate-loss}" in tex and "failed" in tex and r"\checkmark" in tex
+
+
+def test_make_tables_main_and_command_layouts(tmp_path):
+    mt = _make_tables()
+    _job(tmp_path / "main", 0, "+rows/main=uad", {MODEL_ROW: _metrics(1.5, 0.25)})
+    _job(tmp_path / "main", 1, "+rows/main=uad_ego", {MODEL_ROW: _metrics(0.75, 0.25)})
+    md = mt.main([str(tmp_path / "main"), "--fps", "none"]).read_text()
+    assert "UAD-Tiny (Ours) | None | missing" in md and "UAD‡ (Ours) | None | 1.50" in md
+    ego = next(ln for ln in md.splitlines() if ln.startswith("| UAD‡⋄"))
+    assert (
+        ego.split("|")[3].strip() == "0.75" and ego.split("|")[7].strip() == "1.25"
+    )  # BEV-Planner collision
+    _job(tmp_path / "scenes", 0, "+rows/scenes=uad", {MODEL_ROW: _metrics(0.9, 0.2)})
+    md = mt.main([str(tmp_path / "scenes")]).read_text()
+    assert "go straight (10 samples)" in md and "| UAD* (Ours) | missing |" in md
+    assert r"\label{tab:ablate-dirsample}" in (tmp_path / "scenes" / "tables.tex").read_text()
+
+
+def test_make_tables_errors_name_the_problem(tmp_path):
+    mt = _make_tables()
+    with pytest.raises(SystemExit, match="is not a directory"):
+        mt.main([str(tmp_path / "nope")])
+    with pytest.raises(SystemExit, match=r"no job dir .*\+rows/<table>=<row>"):
+        mt.main([str(tmp_path)])
+    _job(tmp_path, 0, "+rows/losses=imi", None)
+    _job(tmp_path, 1, "+rows/delta=delta_0_5", None)
+    with pytest.raises(SystemExit, match=r"mixes tables \['delta', 'losses'\]"):
+        mt.main([str(tmp_path)])
+    _job(tmp_path / "bad", 0, "+rows/losses=typo", None)
+    with pytest.raises(KeyError, match="table 'losses' has no row 'typo'"):
+        mt.main([str(tmp_path / "bad")])
+
+
+# a smaller step than TINY's: one batch of one sample per split
+SMALLER = ["data.batch_size=1", "trainer.limit_train_batches=1", "trainer.limit_val_batches=1",
+           "callbacks.visualization=null", "logger=csv"]  # fmt: skip
+
+
+@pytest.mark.slow
+def test_tiny_losses_sweep_end_to_end(tmp_path):
+    """Two jobs of the losses table train, evaluate and come back as rows 1 and 6 of Tab. 3."""
+    sweep = tmp_path / "multirun"
+    args = ["train.py", "-m", "ablation=losses", "experiment=synthetic", "+rows/losses=imi,all"]
+    proc = run_script([*args, *TINY, *SMALLER, f"hydra.sweep.dir={sweep}"], cwd=REPO)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    rows = [yaml.safe_load((sweep / n / ".hydra" / "overrides.yaml").read_text())[0] for n in ("0", "1")]
+    assert rows == ["+rows/losses=imi", "+rows/losses=all"]
+    md = _make_tables().main([str(sweep), "--out", str(tmp_path / "out")]).read_text()
+    lines = [ln for ln in md.splitlines() if ln.startswith("| ")]
+    first, last = (
+        next(ln for ln in lines if ln.startswith("| 1 ")),
+        next(ln for ln in lines if ln.startswith("| 6 ")),
+    )
+    for line in (first, last):
+        cells = [c.strip() for c in line.strip("|").split("|")][6:]
+        assert len(cells) == 8 and all(float(c) >= 0 for c in cells), line
+    assert sum("missing" in ln for ln in lines) == 4 + 4  # rows 2-5 in the table and in the job list
+    assert (tmp_path / "out" / "tables.tex").is_file()
+
+
+@pytest.mark.slow
+def test_failed_jobs_do_not_stop_the_sweep(tmp_path):
+    """Backbone rows whose weight files are absent fail; the sweep runs both and the cells say so."""
+    sweep = tmp_path / "multirun"
+    rows = "+rows/backbone=r50_imagenet,r101_coco"
+    args = [
+        "train.py",
+        "-m",
+        "ablation=backbone",
+        "experiment=synthetic",
+        rows,
+        f"model.backbone.weights_dir={tmp_path}",
+    ]
+    proc = run_script([*args, *TINY, *SMALLER, f"hydra.sweep.dir={sweep}"], cwd=REPO)
+    assert proc.returncode != 0  # Hydra re-raises the first failure after the last job
+    for n in ("0", "1"):
+        assert "backbone weights not found" in (sweep / n / "error.txt").read_text()
+    md = _make_tables().main([str(sweep), "--fps", "none"]).read_text()
+    cells = {ln.split("|")[1].strip(): ln for ln in md.splitlines() if ln.startswith("| ")}
+    assert cells["2"].count("failed") == 8 and cells["5"].count("failed") == 8
+    assert cells["1"].count("missing") == 8
+    assert md.count("FileNotFoundError: backbone weights not found") == 2
+
+
+@pytest.mark.slow
+def test_make_tables_measures_fps_from_the_jobs_model_config(tmp_path):
+    model = OmegaConf.load(CONF / "model" / "uad_synthetic.yaml")
+    tiny = {
+        k.split("=")[0][len("model.") :]: yaml.safe_load(k.split("=")[1])
+        for k in TINY
+        if k.startswith("model.")
+    }
+    for key, value in tiny.items():
+        OmegaConf.update(model, key, value)
+    _job(tmp_path, 0, "+rows/partition_angle=theta_30", {MODEL_ROW: _metrics(1.0, 0.5)})
+    OmegaConf.save(OmegaConf.create({"model": model}), tmp_path / "0" / "config_resolved.yaml")
+    md = _make_tables().main([str(tmp_path), "--device", "cpu", "--fps-iters", "1"]).read_text()
+    row = next(ln for ln in md.splitlines() if ln.startswith("| 6 | 30°"))
+    assert float(row.strip("|").split("|")[-1]) > 0 and "FPS: measured" in md
+    assert next(ln for ln in md.splitlines() if ln.startswith("| 1 | 1°")).rstrip().endswith("| - |")
