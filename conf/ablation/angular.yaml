@@ -2,7 +2,7 @@
 # Ablation on the angular design (Tab. 6) — 2 rows, one sweep job each.
 # paper scale: python train.py -m ablation=angular trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=angular experiment=synthetic
-# then:        python scripts/make_tables.py <the printed multirun dir>
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # model.angular=false: BEV cells act as the sectors (objectness per cell, ego queries on BEV tokens).
 defaults:
   - override /experiment: uad_base

@@ -2,7 +2,7 @@
 # Ablation on backbones and pre-trained weights — 6 rows, one sweep job each.
 # paper scale: python train.py -m ablation=backbone trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=backbone experiment=synthetic
-# then:        python scripts/make_tables.py <the printed multirun dir>
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # Weights from local files <model.backbone.weights_dir>/<name>_<pretrained>.pth (never downloaded);
 # a missing file fails that job and its cell reads 'failed'. pretrained=none trains every stage.
 defaults:

@@ -2,7 +2,7 @@
 # Ablation on the direction threshold — 5 rows, one sweep job each.
 # paper scale: python train.py -m ablation=delta trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=delta experiment=synthetic
-# then:        python scripts/make_tables.py <the printed multirun dir>
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # Direction-label threshold delta in metres.
 defaults:
   - override /experiment: uad_base

@@ -2,7 +2,7 @@
 # Ablation on direction-aware learning (Tab. 5) — 3 rows, one sweep job each.
 # paper scale: python train.py -m ablation=direction trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=direction experiment=synthetic
-# then:        python scripts/make_tables.py <the printed multirun dir>
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # none: no rotated views, no consistency; augment: rotations 90/180/270; + consistency loss.
 defaults:
   - override /experiment: uad_base

@@ -2,7 +2,7 @@
 # Ablation on the dreaming decoder (Tab. 4) — 4 rows, one sweep job each.
 # paper scale: python train.py -m ablation=dreaming trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=dreaming experiment=synthetic
-# then:        python scripts/make_tables.py <the printed multirun dir>
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # Circular update x dreaming loss (model.decoder.circular_update, model.loss.drm).
 defaults:
   - override /experiment: uad_base

@@ -2,7 +2,7 @@
 # Ablation on 2D object boxes in pretext label generation — 4 rows, one sweep job each.
 # paper scale: python train.py -m ablation=gt_boxes trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=gt_boxes experiment=synthetic
-# then:        python scripts/make_tables.py <the printed multirun dir>
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # Pseudo = the experiment's detector (cached GroundingDINO / simulated); GT = detector=gt2d.
 defaults:
   - override /experiment: uad_base

@@ -2,7 +2,7 @@
 # Ablation on the loss functions (Tab. 3) — 6 rows, one sweep job each.
 # paper scale: python train.py -m ablation=losses trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=losses experiment=synthetic
-# then:        python scripts/make_tables.py <the printed multirun dir>
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # Rows 2-5 are L_imi plus one term; weights as in Eq. 7 (2.0, 0.1, 1.0, 2.0, 1.0), 0 disables a term.
 defaults:
   - override /experiment: uad_base

@@ -1,11 +1,11 @@
 # @package _global_
 # Open-loop planning in nuScenes (Tab. 1, our rows); ‡ TemAvg, ⋄ ego status + BEV-Planner collision — 3 rows, one sweep job each.
 # paper scale: python train.py -m ablation=main trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
-# CPU scale:   python train.py -m ablation=main experiment=synthetic
-# then:        python scripts/make_tables.py <the printed multirun dir>
+# CPU scale:   python train.py -m ablation=main experiment=synthetic +rows/main=uad,uad_ego
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # Rows: uad_tiny selects the uad_tiny model (R50, 640x360, BEV 100x100) at any scale; uad is the
 # experiment's own model; uad_ego adds ego status. At CPU scale uad_tiny is the paper's UAD-Tiny model
-# (far larger than the synthetic one): run the CPU table as +rows/main=uad,uad_ego (see docs/ablations.md).
+# (far larger than the synthetic one), so the CPU command leaves it out (its cells read 'missing').
 defaults:
   - override /experiment: uad_base
 

@@ -2,7 +2,7 @@
 # Ablation on the partition angle — 6 rows, one sweep job each.
 # paper scale: python train.py -m ablation=partition_angle trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=partition_angle experiment=synthetic
-# then:        python scripts/make_tables.py <the printed multirun dir>
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # theta in degrees (K = 360 / theta); FPS measured by make_tables with the latency benchmark.
 defaults:
   - override /experiment: uad_base

@@ -1,8 +1,9 @@
 # @package _global_
 # Backbones, image sizes and BEV resolutions — 3 rows, one sweep job each.
 # paper scale: python train.py -m ablation=resolution trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
-# CPU scale:   python train.py -m ablation=resolution experiment=synthetic
-# then:        python scripts/make_tables.py <the printed multirun dir>
+# CPU scale:   none: the rows are the paper's models (renders 640x360 / 1600x900 on the CPU); the command
+#              python train.py -m ablation=resolution experiment=synthetic runs but takes hours per job
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # Rows select the paper's models (uad_tiny; uad_base with R50; uad_base): paper scale only.
 defaults:
   - override /experiment: uad_base

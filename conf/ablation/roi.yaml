@@ -2,7 +2,7 @@
 # Ablation on the settings of ROI generation — 6 rows, one sweep job each.
 # paper scale: python train.py -m ablation=roi trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=roi experiment=synthetic
-# then:        python scripts/make_tables.py <the printed multirun dir>
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # Confidence threshold x prompt words x rule filter of the pretext labeler (labels.*).
 defaults:
   - override /experiment: uad_base

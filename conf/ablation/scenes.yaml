@@ -2,7 +2,7 @@
 # Performance per driving command (Tab. 7); * = without direction-aware learning — 2 rows, one sweep job each.
 # paper scale: python train.py -m ablation=scenes trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=scenes experiment=synthetic
-# then:        python scripts/make_tables.py <the printed multirun dir>
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # UAD* (no direction-aware learning) vs UAD, reported per driving command (make_tables --layout command).
 defaults:
   - override /experiment: uad_base
