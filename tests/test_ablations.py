@@ -63,6 +63,7 @@ def test_ablation_file_sweeps_exactly_the_tables_rows(name):
         assert len(row.cells) == len(table.header), (name, row.key)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("experiment", [None, "synthetic"])
 def test_every_job_composes_to_its_row(experiment):
     """Compose each job as the sweep would; the values that differ from the table's base are the row's."""
