@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from uad.benchmarks.data import to_markdown
 from uad.benchmarks.inference import STAGES
 
 # The paper's A100 runtime table (UAD, ResNet-101, 1600x900, BEV 200x200): ms and share of total
@@ -93,14 +94,6 @@ def train_table(result: dict, name: str) -> str:
 
 
 def data_table(rows: list[dict], name: str) -> str:
-    lines = [
-        f"**{name}: DataModule train loader, batch {rows[0]['batch_size']}**",
-        "",
-        "| scenes | workers | samples/s | ms / sample |",
-        "|---|---:|---:|---:|",
-    ]
-    for r in rows:
-        lines.append(
-            f"| {r['mode']} | {r['workers']} | {r['samples_per_s']:.2f} | {r['ms_per_sample']:.0f} |"
-        )
-    return "\n".join(lines)
+    """The data benchmark's own table (uad.benchmarks.data.to_markdown) under a title."""
+    title = f"**{name}: DataModule train loader, batch {rows[0]['batch_size']}**"
+    return f"{title}\n\n{to_markdown(rows)}"

@@ -26,6 +26,8 @@ from uad.benchmarks.timing import resolve_device
 from uad.benchmarks.training import train_throughput
 
 MODES = ("latency", "scaling", "train", "data")
+# the stages that depend on theta (backbone and BEV encoder do not)
+THETA_STAGES = ("Angular Partition", "Dreaming Decoder", "Planning Head")
 
 
 def run_name(cfg: DictConfig) -> str:
@@ -63,12 +65,15 @@ def run_scaling(cfg, model_cfg, device, name) -> tuple[dict, str]:
     if thetas:
         entries = [_latency(cfg, model_cfg, device, theta=t) for t in thetas]
         ratio = entries[0]["total"]["median"] / entries[-1]["total"]["median"]
+        head = [sum(e["modules"][s]["median"] for s in THETA_STAGES) for e in entries]
         result["thetas"] = entries
         result["total_ratio_first_last_theta"] = ratio
+        result["head_ratio_first_last_theta"] = head[0] / head[-1]
         tables.append(report.scaling_table(entries, "theta", f"{name}: cost vs partition angle"))
         tables.append(
             f"total latency theta={thetas[0]:g} / theta={thetas[-1]:g}: {ratio:.3f} "
-            f"(paper, FPS 8.4 / 5.0 for 30 / 1 deg: 1.680)"
+            f"(paper, FPS 8.4 / 5.0 for 30 / 1 deg: 1.680); the theta-dependent stages alone "
+            f"({' + '.join(THETA_STAGES)}): {head[0]:.1f} / {head[-1]:.1f} ms = {head[0] / head[-1]:.3f}"
         )
     sizes = [OmegaConf.to_container(s) if OmegaConf.is_config(s) else s for s in cfg.sizes]
     if sizes:

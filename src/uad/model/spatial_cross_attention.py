@@ -73,9 +73,11 @@ class SpatialCrossAttention(nn.Module):
         for s in range(0, length, self.chunk):
             outs.append(self._sample(q[:, s : s + self.chunk], ref[:, s : s + self.chunk], values, sizes))
         out = torch.cat(outs, 1).reshape(b, n, length, c) * slot_valid[..., None]  # (B, N, L, C)
-        total = query.new_zeros(b, hw, c)
+        total = query.new_zeros(b, hw, c)  # under autocast `out` may be bf16: sum in the query's dtype
         total.scatter_add_(
-            1, order.reshape(b, n * length)[..., None].expand(-1, -1, c), out.reshape(b, -1, c)
+            1,
+            order.reshape(b, n * length)[..., None].expand(-1, -1, c),
+            out.reshape(b, -1, c).to(total.dtype),
         )
         total = total / hit.sum(1).clamp(min=1)[..., None]  # mean over the cameras that see the query
         return self.out(total)
