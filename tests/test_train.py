@@ -17,13 +17,14 @@ import torch
 from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
-from train_helpers import REPO, TINY, compose_cfg, run_script
+from train_helpers import REPO, TINY, TINY_EVAL, compose_cfg, run_script
 from uad.eval import evaluate
 from uad.lit import UADLitModule
 from uad.train import train
 
 EXPERIMENTS = sorted(p.stem for p in (REPO / "conf" / "experiment").glob("*.yaml"))
-NO_DOWNLOAD = ["data=synthetic", "model.backbone.pretrained=none"]
+# what the nuScenes experiments need on a CI machine: the synthetic town, random init, the CPU
+NO_DOWNLOAD = ["data=synthetic", "model.backbone.pretrained=none", "trainer=cpu"]
 
 
 def test_every_experiment_composes_and_instantiates(tmp_path):
@@ -101,7 +102,7 @@ def test_every_experiment_fast_dev_run(tmp_path, experiment):
     extra = (
         []
         if experiment == "synthetic"
-        else ["data=synthetic", "detector=simulated", "model.encoder.layers=1"]
+        else [*NO_DOWNLOAD, "detector=simulated", "model.encoder.layers=1", "data.batch_size=1"]
     )
     cfg = compose_cfg("train", [f"experiment={experiment}", "debug=fast_dev_run", *extra, *shrink], tmp_path)
     metrics, _ = train(cfg)
@@ -154,7 +155,7 @@ def test_train_writes_checkpoints_config_tables_and_figures(trained_run):
 def test_eval_reproduces_train_time_metrics_and_refuses_other_models(trained_run, tmp_path):
     metrics, objects, out = trained_run
     best = objects["trainer"].checkpoint_callback.best_model_path
-    cfg = compose_cfg("eval", ["experiment=synthetic", *TINY, f"ckpt_path={best}"], tmp_path / "eval")
+    cfg = compose_cfg("eval", ["experiment=synthetic", *TINY_EVAL, f"ckpt_path={best}"], tmp_path / "eval")
     rows, _ = evaluate(cfg)
     for key, value in rows["UAD (ours)"].items():
         if "objectness" in key:
@@ -165,7 +166,7 @@ def test_eval_reproduces_train_time_metrics_and_refuses_other_models(trained_run
     assert (tmp_path / "eval" / "metrics.json").is_file() and (tmp_path / "eval" / "tables.md").is_file()
     other = compose_cfg(
         "eval",
-        ["experiment=synthetic", *TINY, "model.theta=45", "model.decoder.window=2", f"ckpt_path={best}"],
+        ["experiment=synthetic", *TINY_EVAL, "model.theta=45", "model.decoder.window=2", f"ckpt_path={best}"],
         tmp_path / "eval2",
     )
     with pytest.raises(

@@ -61,3 +61,6 @@ def run_script(args: list[str], cwd: Path, timeout: int = 600, env: dict | None 
     return subprocess.run(
         [sys.executable, *args], cwd=cwd, env=full_env, capture_output=True, text=True, timeout=timeout
     )
+
+# the same toy size for eval.py, which has no callbacks or scheduler
+TINY_EVAL = [o for o in TINY if not o.startswith(("callbacks.", "scheduler."))]

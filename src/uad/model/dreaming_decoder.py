@@ -33,11 +33,12 @@ class GaussianHead(nn.Module):
 
 
 class DreamingLayer(nn.Module):
-    def __init__(self, cfg: DecoderConfig, channels: int, dream: bool):
+    def __init__(self, cfg: DecoderConfig, channels: int, dream: bool, last: bool = False):
         super().__init__()
         self.observe = MaskedCrossAttention(channels, cfg.heads)
         self.gru = nn.GRUCell(channels, channels)
-        self.update = MaskedCrossAttention(channels, cfg.heads) if cfg.circular_update else None
+        # the last layer's F^{T+1} would feed no one: no update there (and no unused DDP parameters)
+        self.update = MaskedCrossAttention(channels, cfg.heads) if cfg.circular_update and not last else None
         self.prior = GaussianHead(channels, cfg.min_std) if dream else None
         self.posterior = GaussianHead(channels, cfg.min_std) if dream else None
 
@@ -64,7 +65,9 @@ class DreamingLayer(nn.Module):
 class DreamingDecoder(nn.Module):
     def __init__(self, cfg: DecoderConfig, channels: int, steps: int, dream: bool):
         super().__init__()
-        self.layers = nn.ModuleList(DreamingLayer(cfg, channels, dream) for _ in range(steps))
+        self.layers = nn.ModuleList(
+            DreamingLayer(cfg, channels, dream, last=t == steps - 1) for t in range(steps)
+        )
 
     def forward(self, q0, feats, valid, neighbours, return_features: bool = False) -> dict:
         """Q_a [B, K, C], F_a [B, K, N, C] -> queries [B, T, K, C], kl [B] | None, (features T x F^t)."""
