@@ -158,3 +158,14 @@ def test_bad_inputs():
 def test_summarize_percentiles():
     s = summarize([1.0, 2.0, 3.0, 4.0, 5.0])
     assert (s["median"], s["p25"], s["p75"], s["mean"], s["n"]) == (3.0, 2.0, 4.0, 3.0, 5)
+
+
+def test_compile_lever_wraps_heavy_modules():
+    """model.compile=true: the backbone and BEV encoder are torch.compile'd in place (compiled lazily)."""
+    from uad.model import UAD
+    from uad.model.example_batch import toy_config
+
+    model = UAD.from_dict(toy_config(compile=True))
+    assert model.backbone._compiled_call_impl is not None
+    assert model.bev_encoder._compiled_call_impl is not None
+    assert model.decoder._compiled_call_impl is None
