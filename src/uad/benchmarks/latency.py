@@ -13,17 +13,16 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import time
 from pathlib import Path
 
 import torch
 from omegaconf import OmegaConf
 
+from uad.benchmarks.inference import STAGES, measure_stages  # noqa: F401 (STAGES re-exported)
 from uad.model import UAD
 from uad.model.example_batch import example_batch
 
 CONF_DIR = Path(__file__).resolve().parents[3] / "conf" / "model"
-STAGES = ("Backbone", "BEV Encoder", "Angular Partition", "Dreaming Decoder", "Planning Head")
 
 
 def load_config(name: str, overrides: list[str] = (), conf_dir: Path = CONF_DIR) -> dict:
@@ -39,37 +38,10 @@ def load_config(name: str, overrides: list[str] = (), conf_dir: Path = CONF_DIR)
     return d
 
 
-@torch.no_grad()
 def measure(model: UAD, batch: dict, iters: int = 5, warmup: int = 1) -> dict[str, list[float]]:
-    """Milliseconds per stage and iteration, stages run in the order `forward` runs them."""
-    device = next(model.parameters()).device
-    sync = torch.cuda.synchronize if device.type == "cuda" else (lambda: None)
-    images, l2i, ego = batch["images"], batch["lidar2img"], batch["ego_motion"]
-    hw = tuple(images.shape[-2:])
-    times = {s: [] for s in STAGES}
-    for it in range(warmup + iters):
-        stamps = []
-        sync()
-        stamps.append(time.perf_counter())
-        feats = model.encode_images(images)
-        sync()
-        stamps.append(time.perf_counter())
-        bev = model.encode_bev(feats, l2i, ego, hw)
-        sync()
-        stamps.append(time.perf_counter())
-        part = model.partition(bev)
-        sync()
-        stamps.append(time.perf_counter())
-        dec = model.decode(part)
-        sync()
-        stamps.append(time.perf_counter())
-        model.plan(dec["queries"], batch["command"], batch["ego_status"])
-        sync()
-        stamps.append(time.perf_counter())
-        if it >= warmup:
-            for s, a, b in zip(STAGES, stamps, stamps[1:]):
-                times[s].append(1000.0 * (b - a))
-    return times
+    """Milliseconds per stage and iteration, stages run in the order `forward` runs them
+    (`uad.benchmarks.inference.measure_stages`: perf_counter on the CPU, CUDA events on a GPU)."""
+    return measure_stages(model, batch, iters, warmup)
 
 
 def table(times: dict[str, list[float]], title: str) -> str:
