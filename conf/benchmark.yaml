@@ -32,6 +32,7 @@ sizes:                    # scaling: BEV / image sizes at the model's theta ([] 
 workers: [0, 2]           # data: DataLoader worker counts to time
 scenes: [cold]            # data: cold (scenes simulated on demand) and / or warm (all pre-simulated)
 backbone_lr_mult: 0.1     # train: backbone lr ratio, as train.yaml
+seed: 42                  # the data config's shuffling seed reads it, as train.yaml
 out: benchmark.json       # JSON result file (null = none)
 
 hydra:
