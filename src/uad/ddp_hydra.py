@@ -37,3 +37,29 @@ def install() -> None:
     from lightning.pytorch.strategies.launchers import subprocess_script
 
     subprocess_script._hydra_subprocess_cmd = hydra_child_command
+
+
+# what Lightning's launcher writes into os.environ for the ranks of one job
+DDP_ENV_KEYS = ("LOCAL_RANK", "NODE_RANK", "WORLD_SIZE", "MASTER_ADDR", "MASTER_PORT", "PL_GLOBAL_SEED")
+
+
+def ddp_env_snapshot() -> dict:
+    import os
+
+    return {key: os.environ.get(key) for key in DDP_ENV_KEYS}
+
+
+def end_job(snapshot: dict) -> None:
+    """After one sweep job: close its process group and restore the DDP environment, so that the
+    next job of a multirun launches its own ranks instead of joining the previous job's."""
+    import os
+
+    import torch.distributed as dist
+
+    if dist.is_available() and dist.is_initialized():
+        dist.destroy_process_group()
+    for key, value in snapshot.items():
+        if value is None:
+            os.environ.pop(key, None)
+        else:
+            os.environ[key] = value

@@ -23,6 +23,7 @@ from uad.lit import UADLitModule
 
 def train(cfg: DictConfig) -> tuple[dict, dict]:
     ddp_hydra.install()
+    ddp_env = ddp_hydra.ddp_env_snapshot()
     L.seed_everything(cfg.seed, workers=True)
     output_dir = Path(cfg.paths.output_dir)
     ckpt_path = resolve_ckpt_path(cfg.ckpt_path, cfg.paths.log_dir, cfg.task_name, cfg.run_name)
@@ -67,6 +68,7 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
             objects["rows"] = rows
     finally:
         _finish_wandb(loggers)
+        ddp_hydra.end_job(ddp_env)
     return metrics, objects
 
 
