@@ -64,20 +64,44 @@ def measure_stages(
     return times
 
 
-def latency_entry(
-    model_cfg: dict,
+def latency_entries(
+    model_cfgs: list[dict],
     device: torch.device,
     iterations: int,
     warmup: int,
     batch_size: int = 1,
     queue: int = 1,
     precision: str = "32-true",
-) -> dict:
-    """One row group of the runtime table: per-module summaries, shares, total, FPS, peak memory."""
-    with PeakMemory(device) as memory:
-        model = build_model(model_cfg, device)
-        batch = model_batch(model, batch_size, queue, device)
-        times = measure_stages(model, batch, iterations, warmup, precision)
+) -> list[dict]:
+    """Row groups of the runtime table, one per config, measured round-robin: iteration i of every
+    config runs before iteration i + 1 of any, so a change of machine load hits all entries alike
+    (the growth ratios of a sweep stay meaningful on a shared machine). All models stay resident, so
+    each peak memory includes the other entries' weights."""
+    if iterations < 1 or warmup < 0:
+        raise ValueError(f"iterations={iterations} must be >= 1 and warmup={warmup} >= 0")
+    models = [build_model(cfg, device) for cfg in model_cfgs]
+    batches = [model_batch(m, batch_size, queue, device) for m in models]
+    times = [{s: [] for s in STAGES} for _ in models]
+    peaks = [None] * len(models)
+    for it in range(warmup + iterations):
+        for k, (model, batch) in enumerate(zip(models, batches)):
+            with PeakMemory(device) as memory:
+                step = measure_stages(model, batch, 1, 0, precision)
+            if it >= warmup:
+                for stage, ms in step.items():
+                    times[k][stage].extend(ms)
+                peaks[k] = memory.to_dict() if peaks[k] is None else max(peaks[k], memory.to_dict(), key=_mb)
+    return [
+        _entry(model, t, peak, batch_size, queue, precision) for model, t, peak in zip(models, times, peaks)
+    ]
+
+
+def _mb(memory: dict) -> float:
+    return memory["peak_memory_mb"] or 0.0
+
+
+def _entry(model: UAD, times: dict, memory: dict, batch_size: int, queue: int, precision: str) -> dict:
+    """Per-module summaries, shares, total, FPS and peak memory of one config."""
     modules = {s: summarize(v) for s, v in times.items()}
     # shares of the summed module medians, so that they add up to 100 %
     denom = sum(m["median"] for m in modules.values())
@@ -98,5 +122,5 @@ def latency_entry(
         "total": total,
         "fps": 1000.0 * batch_size / total["median"],
         "iterations_ms": times,
-        **memory.to_dict(),
+        **memory,
     }

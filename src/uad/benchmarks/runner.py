@@ -20,7 +20,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from uad.benchmarks import report
 from uad.benchmarks.data import time_loader
-from uad.benchmarks.inference import latency_entry
+from uad.benchmarks.inference import latency_entries
 from uad.benchmarks.machine import header, machine_info
 from uad.benchmarks.timing import resolve_device
 from uad.benchmarks.training import train_throughput
@@ -42,9 +42,10 @@ def run_name(cfg: DictConfig) -> str:
         return cfg.model.backbone.name
 
 
-def _latency(cfg, model_cfg, device, **changes) -> dict:
-    return latency_entry(
-        {**model_cfg, **changes},
+def _latency(cfg, model_cfg, device, changes: list[dict]) -> list[dict]:
+    """One entry per change of the model config, measured round-robin."""
+    return latency_entries(
+        [{**model_cfg, **c} for c in changes],
         device,
         cfg.iterations,
         cfg.warmup,
@@ -55,7 +56,7 @@ def _latency(cfg, model_cfg, device, **changes) -> dict:
 
 
 def run_latency(cfg, model_cfg, device, name) -> tuple[dict, str]:
-    entry = _latency(cfg, model_cfg, device)
+    (entry,) = _latency(cfg, model_cfg, device, [{}])
     return {"entries": [entry]}, report.latency_table(entry, name)
 
 
@@ -63,7 +64,7 @@ def run_scaling(cfg, model_cfg, device, name) -> tuple[dict, str]:
     result, tables = {}, []
     thetas = [float(t) for t in cfg.thetas]
     if thetas:
-        entries = [_latency(cfg, model_cfg, device, theta=t) for t in thetas]
+        entries = _latency(cfg, model_cfg, device, [{"theta": t} for t in thetas])
         ratio = entries[0]["total"]["median"] / entries[-1]["total"]["median"]
         head = [sum(e["modules"][s]["median"] for s in THETA_STAGES) for e in entries]
         result["thetas"] = entries
@@ -80,7 +81,7 @@ def run_scaling(cfg, model_cfg, device, name) -> tuple[dict, str]:
         for s in sizes:
             if set(s) != {"bev_size", "image_size"}:
                 raise ValueError(f"sizes: each entry needs exactly bev_size and image_size, got {s}")
-        entries = [_latency(cfg, model_cfg, device, **s) for s in sizes]
+        entries = _latency(cfg, model_cfg, device, sizes)
         result["sizes"] = entries
         tables.append(report.scaling_table(entries, "size", f"{name}: cost vs BEV / image size"))
     if not tables:
