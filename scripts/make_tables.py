@@ -136,26 +136,23 @@ def sample_counts(jobs: dict[str, Job]) -> dict:
 
 
 def render(table: Table, jobs: dict[str, Job], fps: dict[str, str], baseline: bool) -> tuple[str, str]:
-    """(Markdown, LaTeX) of the table in the paper's layout."""
-    lead = {h: [r.cells[i] for r in table.rows] for i, h in enumerate(table.header)}
-    trail = {"FPS": [fps.get(r.key, "-") for r in table.rows]} if table.fps else {}
-    rows = {r.name: row_metrics(jobs.get(r.key)) for r in table.rows}
-    base = next(
-        (j.metrics[BASELINE_ROW] for j in jobs.values() if j.metrics and BASELINE_ROW in j.metrics), None
-    )
-    if baseline and base is not None:
-        rows[BASELINE_ROW] = {k: v for k, v in base.items() if k.startswith(NOAVG_KEYS)}
-        lead = {h: [*c, ""] for h, c in lead.items()}
-        trail = {h: [*c, "-"] for h, c in trail.items()}
+    """(Markdown, LaTeX) of the table in the paper's layout; `baseline` appends the baseline row."""
+    base = next((j.metrics.get(BASELINE_ROW) for j in jobs.values() if j.metrics), None) if baseline else None
+    if table.layout == "main":
+        return main_layout(table, jobs, fps)
     if table.layout == "command":
         counts = sample_counts(jobs)
         rows = {r.name: row_metrics(jobs.get(r.key), ("",), counts) for r in table.rows}
-        if baseline and base is not None:
+        if base is not None:
             rows[BASELINE_ROW] = base
         md = command_table(rows)
         return md, markdown_to_latex(md, table)
-    if table.layout == "main":
-        return main_layout(table, jobs, fps)
+    pad = [] if base is None else [""]
+    lead = {h: [r.cells[i] for r in table.rows] + pad for i, h in enumerate(table.header)}
+    trail = {"FPS": [fps.get(r.key, "-") for r in table.rows] + ["-" for _ in pad]} if table.fps else {}
+    rows = {r.name: row_metrics(jobs.get(r.key)) for r in table.rows}
+    if base is not None:
+        rows[BASELINE_ROW] = {k: v for k, v in base.items() if k.startswith(NOAVG_KEYS)}
     md = protocol_table(rows, "uniad", row_header=table.row_header, lead=lead, trail=trail)
     tex_lead = {h: [_tex_cell(c) for c in cells] for h, cells in lead.items()}
     tex = latex_table(rows, "uniad", table.row_header, table.caption, table.label, lead=tex_lead, trail=trail)
