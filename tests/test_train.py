@@ -238,10 +238,10 @@ def _final_weights(run_dir: Path) -> dict:
 def test_killed_run_resumes_from_last_to_the_uninterrupted_result(tmp_path):
     common = [
         "trainer.max_epochs=3",
-        "trainer.limit_train_batches=3",
+        "trainer.limit_train_batches=4",
         "evaluate=false",
         "baseline=false",
-        "trainer.check_val_every_n_epoch=10",
+        "trainer.limit_val_batches=1",
         "callbacks.visualization=null",
     ]
     straight = tmp_path / "straight"
@@ -259,24 +259,23 @@ def test_killed_run_resumes_from_last_to_the_uninterrupted_result(tmp_path):
         stderr=subprocess.DEVNULL,
     )
     deadline = time.time() + 600
-    while time.time() < deadline and proc.poll() is None:  # kill once epoch 0's checkpoint is complete
-        if ckpt.is_file():
-            try:
-                if torch.load(ckpt, map_location="cpu", weights_only=False)["epoch"] == 0:
-                    break
-            except Exception:  # still being written
-                pass
-        time.sleep(0.2)
+    while time.time() < deadline and proc.poll() is None:  # kill as soon as a complete checkpoint exists
+        try:
+            if torch.load(ckpt, map_location="cpu", weights_only=False)["global_step"] < 12:
+                break
+        except Exception:  # not written yet, or still being written
+            pass
+        time.sleep(0.1)
     assert proc.poll() is None, "the run ended before it could be killed"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    assert torch.load(ckpt, map_location="cpu", weights_only=False)["global_step"] < 9
+    assert torch.load(ckpt, map_location="cpu", weights_only=False)["global_step"] < 12
 
     resumed = run_script(
         _cli(tmp_path, *common, f"ckpt_path={killed}", f"hydra.run.dir={tmp_path / 'resumed'}"), REPO
     )
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     a, b = _final_weights(straight), _final_weights(killed)
-    assert a["global_step"] == b["global_step"] == 9
+    assert a["global_step"] == b["global_step"] == 12
     for key, value in a["state_dict"].items():
         assert torch.equal(value, b["state_dict"][key]), key
