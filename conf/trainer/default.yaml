@@ -4,6 +4,8 @@ default_root_dir: ${paths.output_dir}
 min_epochs: 1
 max_epochs: 24
 max_steps: -1
+# wall-clock limit of the fit, DD:HH:MM:SS (null = none)
+max_time: null
 accelerator: auto
 devices: 1
 precision: 32-true
