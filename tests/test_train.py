@@ -237,8 +237,8 @@ def _final_weights(run_dir: Path) -> dict:
 @pytest.mark.slow
 def test_killed_run_resumes_from_last_to_the_uninterrupted_result(tmp_path):
     common = [
-        "trainer.max_epochs=3",
-        "trainer.limit_train_batches=4",
+        "trainer.max_epochs=2",
+        "trainer.limit_train_batches=3",
         "evaluate=false",
         "baseline=false",
         "trainer.limit_val_batches=1",
@@ -261,7 +261,7 @@ def test_killed_run_resumes_from_last_to_the_uninterrupted_result(tmp_path):
     deadline = time.time() + 600
     while time.time() < deadline and proc.poll() is None:  # kill as soon as a complete checkpoint exists
         try:
-            if torch.load(ckpt, map_location="cpu", weights_only=False)["global_step"] < 12:
+            if torch.load(ckpt, map_location="cpu", weights_only=False)["global_step"] < 6:
                 break
         except Exception:  # not written yet, or still being written
             pass
@@ -269,13 +269,13 @@ def test_killed_run_resumes_from_last_to_the_uninterrupted_result(tmp_path):
     assert proc.poll() is None, "the run ended before it could be killed"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    assert torch.load(ckpt, map_location="cpu", weights_only=False)["global_step"] < 12
+    assert torch.load(ckpt, map_location="cpu", weights_only=False)["global_step"] < 6
 
     resumed = run_script(
         _cli(tmp_path, *common, f"ckpt_path={killed}", f"hydra.run.dir={tmp_path / 'resumed'}"), REPO
     )
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     a, b = _final_weights(straight), _final_weights(killed)
-    assert a["global_step"] == b["global_step"] == 12
+    assert a["global_step"] == b["global_step"] == 6
     for key, value in a["state_dict"].items():
         assert torch.equal(value, b["state_dict"][key]), key

@@ -21,6 +21,7 @@ TINY = [
     "model.image_size=[64,112]",
     "model.bev_size=16",
     "model.channels=32",
+    "model.backbone.name=mobilenetv3_small_050",
     "model.theta=30",
     "model.encoder.ffn_dim=64",
     "model.perception.ffn_dim=64",
