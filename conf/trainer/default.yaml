@@ -1,7 +1,8 @@
 # Lightning Trainer; every field is a Trainer argument.
 _target_: lightning.pytorch.trainer.Trainer
 default_root_dir: ${paths.output_dir}
-min_epochs: 1
+# null: max_time and max_steps may stop the fit inside the first epoch
+min_epochs: null
 max_epochs: 24
 max_steps: -1
 # wall-clock limit of the fit, DD:HH:MM:SS (null = none)
