@@ -55,8 +55,8 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
         trainer.fit(lit, datamodule=datamodule, ckpt_path=ckpt_path)
         metrics = {k: float(v) for k, v in trainer.callback_metrics.items()}
         if cfg.evaluate:
-            best = trainer.checkpoint_callback.best_model_path if trainer.checkpoint_callback else ""
-            rows = run_evaluation(trainer, lit, datamodule, best or None, split="val", baseline=cfg.baseline)
+            best = _checkpoint_to_evaluate(trainer, output_dir)
+            rows = run_evaluation(trainer, lit, datamodule, best, split="val", baseline=cfg.baseline)
             markdown = write_report(
                 rows,
                 output_dir,
@@ -65,11 +65,23 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
             )
             rank_zero_info(f"\nbest checkpoint: {best}\n\n{markdown}")
             metrics.update({f"eval/{k}": v for k, v in rows["UAD (ours)"].items()})
-            objects["rows"] = rows
+            objects["rows"], objects["evaluated_ckpt"] = rows, best
     finally:
         _finish_wandb(loggers)
         ddp_hydra.end_job(ddp_env)
     return metrics, objects
+
+
+def _checkpoint_to_evaluate(trainer: L.Trainer, output_dir: Path) -> str:
+    """The best checkpoint, else the last one; a fit that ended before any save (max_time / max_steps
+    inside an epoch without validation) saves its final weights so evaluation reads a file too."""
+    callback = trainer.checkpoint_callback
+    for path in (callback.best_model_path, callback.last_model_path) if callback else ():
+        if path and Path(path).is_file():
+            return path
+    final = output_dir / "checkpoints" / "final.ckpt"
+    trainer.save_checkpoint(final)
+    return str(final)
 
 
 def _continue_run(cfg: DictConfig, ckpt_path: str, model_cfg: dict) -> None:
