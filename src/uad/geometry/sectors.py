@@ -32,6 +32,14 @@ def sector_of_points(xy: torch.Tensor, theta_deg: float) -> torch.Tensor:
     return torch.clamp(torch.floor(phi / theta_deg).long(), 0, k - 1)
 
 
+def gather_cells(bev: torch.Tensor, index: torch.Tensor, valid: torch.Tensor) -> torch.Tensor:
+    """BEV [B, C, H, W] -> tokens [B, K, N, C] with index/valid [K, N] (flat cell index), zero on padding."""
+    b, c = bev.shape[:2]
+    flat = bev.flatten(2).transpose(1, 2)  # (B, H*W, C)
+    out = flat[:, index.flatten()].view(b, *index.shape, c)  # (B, K, N, C)
+    return out * valid[None, :, :, None]
+
+
 class SectorPartition:
     """Precomputed gather of a BEV grid into K sectors of at most N cells each.
 
@@ -64,11 +72,7 @@ class SectorPartition:
 
     def gather(self, bev: torch.Tensor) -> torch.Tensor:
         """BEV features [B, C, H, W] -> angular features [B, K, N, C], zero on padding."""
-        b, c = bev.shape[:2]
-        flat = bev.flatten(2).transpose(1, 2)  # (B, H*W, C)
-        index = self.index.to(bev.device)
-        out = flat[:, index.flatten()].view(b, self.num_sectors, self.max_cells, c)  # (B, K, N, C)
-        return out * self.valid.to(bev.device)[None, :, :, None]
+        return gather_cells(bev, self.index.to(bev.device), self.valid.to(bev.device))
 
     def scatter(self, angular: torch.Tensor) -> torch.Tensor:
         """Inverse of `gather`: angular features [B, K, N, C] -> BEV [B, C, H, W]."""

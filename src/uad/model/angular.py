@@ -14,6 +14,7 @@ import torch
 from torch import nn
 
 from uad.geometry import BevGrid, SectorPartition, angular_labels
+from uad.geometry.sectors import gather_cells
 from uad.model.attention import FeedForward, MaskedCrossAttention
 from uad.model.config import PerceptionConfig
 
@@ -59,10 +60,7 @@ class Partition(nn.Module):
 
     def forward(self, bev: torch.Tensor) -> torch.Tensor:
         """F_b [B, C, H, W] -> F_a [B, K, N, C], exactly zero on padding."""
-        b, c = bev.shape[:2]
-        flat = bev.flatten(2).transpose(1, 2)  # (B, H*W, C)
-        out = flat[:, self.index.flatten()].view(b, self.num_tokens, self.max_cells, c)  # (B, K, N, C)
-        return out * self.valid[None, :, :, None]
+        return gather_cells(bev, self.index, self.valid)
 
     def labels(self, bev_mask: torch.Tensor) -> torch.Tensor:
         """Y_obj [B, K] from M [B, H, W] with the same index as the features."""
