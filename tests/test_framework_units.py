@@ -3,7 +3,7 @@
 import pytest
 import torch
 
-from uad.checkpoint import config_differences, resolve_ckpt_path, run_dir_of
+from uad.checkpoint import close_finished_epoch, config_differences, resolve_ckpt_path, run_dir_of
 from uad.optim import param_groups, warmup_cosine
 
 
@@ -61,3 +61,49 @@ def test_config_differences_ignore_where_weights_came_from():
         "compile": True,
     }
     assert config_differences(saved, current) == []
+
+
+def _fit_loop_state(epoch: dict, batches: int, is_last_batch: bool) -> dict:
+    """The fit-loop part of a Lightning checkpoint, as written during epoch 0 after `batches` steps."""
+    four = dict(ready=batches, started=batches, processed=batches, completed=batches)
+    two = dict(ready=batches, completed=batches)
+    return {
+        "loops": {
+            "fit_loop": {
+                "epoch_progress": {"current": dict(epoch), "total": dict(epoch)},
+                "epoch_loop.batch_progress": {
+                    "current": dict(four),
+                    "total": dict(four),
+                    "is_last_batch": is_last_batch,
+                },
+                "epoch_loop.scheduler_progress": {"current": dict(two), "total": dict(two)},
+                "epoch_loop.automatic_optimization.optim_progress": {
+                    "optimizer": {
+                        "step": {"current": dict(two), "total": dict(two)},
+                        "zero_grad": {"current": {**two, "started": batches}, "total": {**two, "started": batches}},
+                    }
+                },
+            }
+        }
+    }
+
+
+def test_epoch_end_checkpoint_resumes_at_the_next_epoch_start():
+    ckpt = _fit_loop_state(dict(ready=1, started=1, processed=1, completed=0), 3, is_last_batch=True)
+    assert close_finished_epoch(ckpt)
+    fit = ckpt["loops"]["fit_loop"]
+    assert fit["epoch_progress"]["current"] == dict(ready=1, started=1, processed=1, completed=1)
+    assert fit["epoch_progress"]["total"]["completed"] == 1
+    assert set(fit["epoch_loop.batch_progress"]["current"].values()) == {0}
+    assert fit["epoch_loop.batch_progress"]["total"]["completed"] == 3  # totals are history: kept
+    assert not fit["epoch_loop.batch_progress"]["is_last_batch"]
+    optim = fit["epoch_loop.automatic_optimization.optim_progress"]["optimizer"]
+    assert set(optim["step"]["current"].values()) == {0} and optim["step"]["total"]["completed"] == 3
+
+
+def test_mid_epoch_checkpoint_is_left_as_saved():
+    mid = _fit_loop_state(dict(ready=1, started=1, processed=0, completed=0), 2, is_last_batch=False)
+    before = repr(mid)
+    assert not close_finished_epoch(mid)
+    assert repr(mid) == before
+    assert not close_finished_epoch({"state_dict": {}})  # a weights-only file has no loops

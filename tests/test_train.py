@@ -235,11 +235,6 @@ def _final_weights(run_dir: Path) -> dict:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="open bug: the epoch-end last.ckpt records epoch_progress processed=2 / started=1, so the "
-    "resumed fit believes max_epochs is reached and stops at step 3 instead of training epoch 1",
-)
 def test_killed_run_resumes_from_last_to_the_uninterrupted_result(tmp_path):
     common = [
         "trainer.max_epochs=2",

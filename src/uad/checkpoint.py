@@ -72,3 +72,38 @@ def config_differences(saved: dict, current: dict) -> list[str]:
 
 def _normalise(value):
     return list(value) if isinstance(value, tuple) else value
+
+
+def close_finished_epoch(checkpoint: dict) -> bool:
+    """Make a checkpoint saved at the end of an epoch resume at the start of the next one.
+
+    A checkpoint written in `on_train_epoch_end` records the epoch as processed but not completed,
+    with the epoch loop's batch counters at the epoch's last batch. With `max_steps` set, Lightning
+    (2.6) treats every resume as a mid-epoch restart: it re-enters the finished epoch, finds no
+    batches left, counts it processed a second time and stops early at `max_epochs` (see
+    Lightning-AI/pytorch-lightning#19617 for the same loop-state family). Marking the epoch completed
+    and zeroing the per-epoch batch counters gives the state an uninterrupted run has at the next
+    epoch's start. Returns whether the checkpoint was changed.
+    """
+    fit = checkpoint.get("loops", {}).get("fit_loop")
+    if not fit:
+        return False
+    epochs, batches = fit["epoch_progress"], fit["epoch_loop.batch_progress"]
+    done = epochs["current"]
+    ended_epoch = done["ready"] == done["started"] == done["processed"] == done["completed"] + 1
+    if not (ended_epoch and batches.get("is_last_batch", False)):
+        return False
+    for counters in (epochs["current"], epochs["total"]):
+        counters["completed"] = counters["processed"]
+    for key in ("epoch_loop.batch_progress", "epoch_loop.scheduler_progress"):
+        _zero(fit[key]["current"])
+    optim = fit["epoch_loop.automatic_optimization.optim_progress"]["optimizer"]
+    for key in ("step", "zero_grad"):
+        _zero(optim[key]["current"])
+    batches["is_last_batch"] = False
+    return True
+
+
+def _zero(counters: dict) -> None:
+    for key in counters:
+        counters[key] = 0

@@ -7,6 +7,7 @@ from collections.abc import Callable
 import lightning as L
 import torch
 
+from uad.checkpoint import close_finished_epoch
 from uad.optim import param_groups
 
 
@@ -113,6 +114,10 @@ class UADLitModule(L.LightningModule):
 
     def on_test_epoch_end(self) -> None:
         self._log_epoch("test")
+
+    def on_load_checkpoint(self, checkpoint: dict) -> None:
+        # runs before the trainer restores its loops from the same dict
+        close_finished_epoch(checkpoint)
 
     def on_save_checkpoint(self, checkpoint: dict) -> None:
         # the wandb run id travels with the checkpoint so that `ckpt_path=last` continues the same run
