@@ -11,6 +11,12 @@ defaults:
 # multiruns land in logs/train/ablation-backbone-<experiment>/multiruns/<time>/<job number>
 run_name: ablation-backbone-${hydra:runtime.choices.experiment}
 
+# every table's base is the paper's full method, also at CPU scale (experiment=synthetic
+# turns the direction-aware views off for `make train`); rows that ablate them set their own
+model:
+  augment:
+    rotations: [90, 180, 270]
+
 hydra:
   sweeper:
     params:

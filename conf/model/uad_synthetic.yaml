@@ -1,14 +1,14 @@
-# CPU-sized UAD for the synthetic town (`make train`): ResNet-18, 128x224 input, BEV 50x50, C=64.
+# CPU-sized UAD for the synthetic town (`make train`): ResNet-18, 64x112 input, BEV 32x32 of 2 m cells, C=64.
 # Plain node matching uad.model.config.UADConfig; build with UAD.from_dict(OmegaConf.to_container(cfg.model)).
-bev_size: 50          # BEV cells per side (square grid); label/data configs interpolate ${model.bev_size}
-half_range: 51.2      # metres from the ego to the BEV edge; interpolated by label/data configs
+bev_size: 32          # BEV cells per side (square grid); label/data configs interpolate ${model.bev_size}
+half_range: 32.0      # metres from the ego to the BEV edge (3 s at 10 m/s fits); interpolated by label/data configs
 channels: 64          # C, feature width everywhere
 num_steps: 6          # T future steps (0.5 s each) = dreaming-decoder layers = ego queries
 angular: true         # false: no-angular ablation, BEV cells act as sectors
 theta: 4.0            # partition angle in degrees (K = 360 / theta), must divide 360
 delta: 1.2            # direction-label threshold in metres
 use_ego_status: false # feed ego_status to the plan head (the paper's diamond rows)
-image_size: [128, 224] # expected input [H, W] (the data config owns the size; null = accept any)
+image_size: [64, 112] # expected input [H, W] (the data config owns the size; null = accept any)
 compile: false        # torch.compile backbone + BEV encoder
 channels_last: false  # channels_last memory format in the backbone
 backbone:

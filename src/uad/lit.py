@@ -132,7 +132,7 @@ class UADLitModule(L.LightningModule):
         optimizer = self.optimizer_factory(param_groups(self.model, lr, self.backbone_lr_mult))
         if self.scheduler_factory is None:
             return optimizer
-        scheduler = self.scheduler_factory(
-            optimizer, total_steps=int(self.trainer.estimated_stepping_batches)
-        )
+        # the schedule spans the whole fit unless the config lays it out over an explicit length
+        total = self.scheduler_factory.keywords.get("total_steps") or self.trainer.estimated_stepping_batches
+        scheduler = self.scheduler_factory(optimizer, total_steps=int(total))
         return {"optimizer": optimizer, "lr_scheduler": {"scheduler": scheduler, "interval": "step"}}
