@@ -80,7 +80,10 @@ def _fit_loop_state(epoch: dict, batches: int, is_last_batch: bool) -> dict:
                 "epoch_loop.automatic_optimization.optim_progress": {
                     "optimizer": {
                         "step": {"current": dict(two), "total": dict(two)},
-                        "zero_grad": {"current": {**two, "started": batches}, "total": {**two, "started": batches}},
+                        "zero_grad": {
+                            "current": {**two, "started": batches},
+                            "total": {**two, "started": batches},
+                        },
                     }
                 },
             }

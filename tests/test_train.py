@@ -68,6 +68,25 @@ def test_trainer_and_logger_groups_instantiate(tmp_path, monkeypatch, group, cho
         )
 
 
+def test_scheduler_spans_total_steps_when_the_config_sets_them(tmp_path):
+    """experiment=synthetic lays its cosine over 800 steps and stops at 600 (the lr does not reach 0)."""
+    cfg = compose_cfg("train", ["experiment=synthetic"], tmp_path)
+    assert cfg.scheduler.total_steps == 800 and cfg.trainer.max_steps == 600
+    lit = UADLitModule(
+        model=OmegaConf.to_container(cfg.model, resolve=True),
+        optimizer=instantiate(cfg.optimizer),
+        scheduler=instantiate(cfg.scheduler),
+    )
+    schedule = lit.configure_optimizers()["lr_scheduler"]["scheduler"]
+    factor = schedule.lr_lambdas[0]
+    warmup = cfg.scheduler.warmup_steps
+    expected = 0.5 * (1 + math.cos(math.pi * (600 - warmup) / (800 - warmup)))
+    assert factor(600) == pytest.approx(
+        cfg.scheduler.min_lr_ratio + (1 - cfg.scheduler.min_lr_ratio) * expected
+    )
+    assert 0.16 < factor(600) < 0.18  # the 17 % its comment states
+
+
 def test_bad_config_value_is_named(tmp_path):
     cfg = compose_cfg("train", ["model.theta=7"], tmp_path)
     with pytest.raises(ValueError, match="theta=7"):

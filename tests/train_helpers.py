@@ -25,6 +25,8 @@ TINY = [
     "model.theta=30",
     "model.encoder.ffn_dim=64",
     "model.perception.ffn_dim=64",
+    # the paper's direction-aware views, which experiment=synthetic leaves out: tested here
+    "model.augment.rotations=[90,180,270]",
     "data.dataset.num_scenes.train=1",
     "data.dataset.num_scenes.val=1",
     "data.dataset.num_scenes.test=1",
@@ -62,6 +64,7 @@ def run_script(args: list[str], cwd: Path, timeout: int = 600, env: dict | None 
     return subprocess.run(
         [sys.executable, *args], cwd=cwd, env=full_env, capture_output=True, text=True, timeout=timeout
     )
+
 
 # the same toy size for eval.py, which has no callbacks or scheduler
 TINY_EVAL = [o for o in TINY if not o.startswith(("callbacks.", "scheduler."))]
