@@ -162,6 +162,8 @@ def test_train_writes_checkpoints_config_tables_and_figures(trained_run):
         "train/drm",
         "train/dir",
         "train/cons",
+        "train/plan_reach_m",
+        "train/gt_reach_m",
         "val/noavg/l2_avg",
     ):
         assert key in logged

@@ -73,6 +73,14 @@ class UADLitModule(L.LightningModule):
         self.log("train/loss", total, prog_bar=True, sync_dist=True, batch_size=batch_size)
         for name, value in terms.items():
             self.log(f"train/{name}", value, sync_dist=True, batch_size=batch_size)
+        # how far the plan reaches against the GT (metres to the last waypoint, samples whose last step
+        # is valid): a planner collapsing to one trajectory, e.g. zero, shows here first
+        valid = batch["gt_traj_mask"][:, -1].float()  # (B,)
+        count = valid.sum().clamp(min=1)
+        reach = (outputs["traj"].detach()[:, -1].norm(dim=-1) * valid).sum() / count
+        gt_reach = (batch["gt_traj"][:, -1].norm(dim=-1) * valid).sum() / count
+        self.log("train/plan_reach_m", reach, sync_dist=True, batch_size=batch_size)
+        self.log("train/gt_reach_m", gt_reach, sync_dist=True, batch_size=batch_size)
         return total
 
     def _evaluation_step(self, stage: str, batch: dict) -> dict:
