@@ -6,16 +6,11 @@
 # Weights from local files <model.backbone.weights_dir>/<name>_<pretrained>.pth (never downloaded);
 # a missing file fails that job and its cell reads 'failed'. pretrained=none trains every stage.
 defaults:
+  - base/full_method   # the paper's full method as the table's base
   - override /experiment: uad_base
 
 # multiruns land in logs/train/ablation-backbone-<experiment>/multiruns/<time>/<job number>
 run_name: ablation-backbone-${hydra:runtime.choices.experiment}
-
-# every table's base is the paper's full method, also at CPU scale (experiment=synthetic
-# turns the direction-aware views off for `make train`); rows that ablate them set their own
-model:
-  augment:
-    rotations: [90, 180, 270]
 
 hydra:
   sweeper:

@@ -7,16 +7,11 @@
 # experiment's own model; uad_ego adds ego status. At CPU scale uad_tiny is the paper's UAD-Tiny model
 # (far larger than the synthetic one), so the CPU command leaves it out (its cells read 'missing').
 defaults:
+  - base/full_method   # the paper's full method as the table's base
   - override /experiment: uad_base
 
 # multiruns land in logs/train/ablation-main-<experiment>/multiruns/<time>/<job number>
 run_name: ablation-main-${hydra:runtime.choices.experiment}
-
-# every table's base is the paper's full method, also at CPU scale (experiment=synthetic
-# turns the direction-aware views off for `make train`); rows that ablate them set their own
-model:
-  augment:
-    rotations: [90, 180, 270]
 
 hydra:
   sweeper:

@@ -5,16 +5,11 @@
 # then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
 # Confidence threshold x prompt words x rule filter of the pretext labeler (labels.*).
 defaults:
+  - base/full_method   # the paper's full method as the table's base
   - override /experiment: uad_base
 
 # multiruns land in logs/train/ablation-roi-<experiment>/multiruns/<time>/<job number>
 run_name: ablation-roi-${hydra:runtime.choices.experiment}
-
-# every table's base is the paper's full method, also at CPU scale (experiment=synthetic
-# turns the direction-aware views off for `make train`); rows that ablate them set their own
-model:
-  augment:
-    rotations: [90, 180, 270]
 
 hydra:
   sweeper:
