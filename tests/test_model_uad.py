@@ -161,3 +161,23 @@ def test_objectness_targets_follow_the_partition():
     assert make().objectness_targets(b["bev_mask"]).shape == (2, 90)
     cells = make(angular=False, bev_size=20)
     assert torch.equal(cells.objectness_targets(b["bev_mask"]), b["bev_mask"].flatten(1).float())
+
+
+def test_can_bus_path_reads_ego_status_only_when_switched_on():
+    batch = example_batch(batch_size=2, queue=2, image_hw=(64, 112), bev_size=20)
+    shifted = {**batch, "ego_status": batch["ego_status"] + 3.0}
+    for can_bus in (False, True):
+        torch.manual_seed(0)
+        model = UAD(toy_config(encoder={"can_bus": can_bus})).eval()
+        with torch.no_grad():
+            moved = (model(batch)["traj"] - model(shifted)["traj"]).abs().max()
+        assert (moved > 0) == can_bus
+        assert ("ego_status" in model.config.non_camera_inputs()) == can_bus
+    with pytest.raises(KeyError, match="can_bus"):
+        model({k: v for k, v in batch.items() if k != "ego_status"})
+
+
+def test_input_settings_name_the_paper_rows():
+    assert UAD(toy_config()).config.input_setting() == "strict"
+    assert UAD(toy_config(encoder={"can_bus": True})).config.input_setting() == "paper"
+    assert UAD(toy_config(encoder={"can_bus": True}, use_ego_status=True)).config.input_setting() == "ego"

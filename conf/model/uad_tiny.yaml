@@ -27,6 +27,7 @@ encoder:
   pillar_heights: [-4.5, -2.17, 0.17, 2.5] # metres (z up, LiDAR origin) of each query's pillar points
   ffn_dim: 512        # encoder FFN hidden width
   chunk: 8192         # queries per grid_sample chunk (memory bound)
+  can_bus: true        # BEVFormer CAN-bus embedding (ego motion + ego_status) on every BEV query (UniAD: on)
 perception:
   heads: 8            # angular-query cross-attention heads
   ffn_dim: 512        # FFN hidden width after the angular cross-attention

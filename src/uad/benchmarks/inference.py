@@ -49,7 +49,7 @@ def measure_stages(
             clock.mark()
             feats = model.encode_images(images)
             clock.mark()
-            bev = model.encode_bev(feats, l2i, ego, hw)
+            bev = model.encode_bev(feats, l2i, ego, hw, batch.get("ego_status"))
             clock.mark()
             part = model.partition(bev)
             clock.mark()

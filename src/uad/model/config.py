@@ -55,6 +55,7 @@ class EncoderConfig:
     pillar_heights: list[float] = field(default_factory=lambda: [-4.5, -2.17, 0.17, 2.5])  # metres, z up
     ffn_dim: int = 512  # hidden width of the feed-forward block
     chunk: int = 8192  # queries per grid_sample chunk (bounds memory at 200x200)
+    can_bus: bool = False  # add BEVFormer's CAN-bus embedding (ego motion + ego_status) to the BEV queries
 
     def __post_init__(self):
         for key in ("layers", "heads", "points", "temporal_points", "ffn_dim", "chunk"):
@@ -172,6 +173,22 @@ class UADConfig:
                 )
         if self.channels % 4:
             raise ValueError(f"model.channels={self.channels} must be divisible by 4 (position encodings)")
+
+    def non_camera_inputs(self) -> tuple[str, ...]:
+        """The batch keys besides images and lidar2img that the model reads: `ego_motion` (temporal
+        alignment) and `command` always, `ego_status` through the CAN-bus path or the planner."""
+        keys = ["ego_motion", "command"]
+        if self.encoder.can_bus or self.use_ego_status:
+            keys.append("ego_status")
+        return tuple(keys)
+
+    def input_setting(self) -> str:
+        """Name of the non-camera input setting (README "Non-camera inputs"): `strict` (alignment only),
+        `paper` (CAN bus on the BEV queries: the paper's default rows, as UniAD), `ego` (the planner
+        reads ego status: the paper's diamond rows, CAN bus on as well), `ego-no-can-bus` (the rest)."""
+        if self.use_ego_status:
+            return "ego" if self.encoder.can_bus else "ego-no-can-bus"
+        return "paper" if self.encoder.can_bus else "strict"
 
     @classmethod
     def from_dict(cls, d: dict) -> UADConfig:

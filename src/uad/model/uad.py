@@ -86,9 +86,9 @@ class UAD(nn.Module):
             frames = frames.contiguous(memory_format=torch.channels_last)
         return [f.contiguous() for f in self.backbone(frames)]
 
-    def encode_bev(self, feats, lidar2img, ego_motion, image_hw) -> torch.Tensor:
-        """-> F_b [B, C, Hb, Wb] of the current (last) frame."""
-        return self.bev_encoder(feats, lidar2img, ego_motion, image_hw)
+    def encode_bev(self, feats, lidar2img, ego_motion, image_hw, ego_status=None) -> torch.Tensor:
+        """-> F_b [B, C, Hb, Wb] of the current (last) frame (ego_status is read only with the CAN bus)."""
+        return self.bev_encoder(feats, lidar2img, ego_motion, image_hw, ego_status)
 
     def partition(self, bev: torch.Tensor) -> dict:
         """Angular partition + angular perception: F_a [B, K, N, C], Q_a [B, K, C], objectness [B, K]."""
@@ -127,7 +127,9 @@ class UAD(nn.Module):
             raise ValueError(
                 f"batch['images'] are {list(hw)} (H, W) but model.image_size={self.config.image_size}"
             )
-        bev = self.encode_bev(self.encode_images(images), x["lidar2img"], x["ego_motion"], hw)
+        bev = self.encode_bev(
+            self.encode_images(images), x["lidar2img"], x["ego_motion"], hw, x.get("ego_status")
+        )
         out = self.head(bev, x["command"], x.get("ego_status"))
         if self.training:
             out["bev"] = bev
