@@ -12,8 +12,8 @@ image_size: [64, 112] # expected input [H, W] (the data config owns the size; nu
 compile: false        # torch.compile backbone + BEV encoder
 channels_last: false  # channels_last memory format in the backbone
 backbone:
-  name: resnet18      # any timm model with features_only
-  pretrained: none    # none | imagenet | coco | nuimages -> <weights_dir>/<name>_<pretrained>.pth
+  name: resnet18      # any timm model with features_only; efficientnet_lite0 = timm's TF-ported tf_efficientnet_lite0
+  pretrained: none    # none | imagenet | coco | nuimages -> <weights_dir>/<name>_<pretrained>.pth; efficientnet_lite0 + imagenet reads the pip package of the `pretrained` extra
   checkpoint: null    # explicit local weight file, wins over `pretrained`; nothing is downloaded
   weights_dir: weights # folder searched by `pretrained`
   out_indices: [2, 3, 4] # timm feature levels fed to the FPN (strides 8, 16, 32)
