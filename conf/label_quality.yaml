@@ -1,8 +1,11 @@
 # Sector recall / precision of the pretext labels against visible GT objects:
-#   python scripts/label_quality.py [data=synthetic] [split=val] [limit=40]
+#   python scripts/label_quality.py [data=synthetic] [model=uad_synthetic] [split=val] [limit=40]
 defaults:
   - _self_
   - data: synthetic
+  # the labels are measured for this model: its image size (which the data config follows through
+  # ${model.image_size}) and its BEV grid and partition angle (bev_size, half_range, theta below)
+  - model: uad_synthetic
   - detector@sources.gt2d: gt2d
   - detector@sources.simulated: simulated
   - paths: default
@@ -16,10 +19,10 @@ labels: null
 split: val
 # number of samples (null = the whole split)
 limit: 40
-# label grid and partition (the synthetic experiment's model grid)
-bev_size: 50
-half_range: 51.2
-theta: 4
+# label grid and partition: the model's (M is built on the model's BEV grid, Y_obj on its sectors)
+bev_size: ${model.bev_size}
+half_range: ${model.half_range}
+theta: ${model.theta}
 pillar_heights: [-1.5, -0.5, 0.5, 1.5, 2.5]
 prompts: [vehicle, pedestrian, barrier]
 # confidence thresholds evaluated for sources with real scores (gt2d always scores 1.0)
