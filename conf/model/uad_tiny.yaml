@@ -46,3 +46,6 @@ loss:                 # weights of Eq. 7; 0 disables the term and its computatio
   cons: 1.0           # directional consistency L1
 augment:
   rotations: [90, 180, 270] # degrees of the direction-aware views; [] = no directional augmentation
+  command: rederive    # rotated view's command: rederive (UniAD rule on the rotated GT) | keep (the original)
+  heading_token: false # tell the planner the ego's heading in the view (cos r, sin r), 0 at inference
+  start_step: 0        # training step from which the rotated views are added

@@ -104,11 +104,25 @@ class LossConfig:
                 raise ValueError(f"model.loss.{key}={value} must be >= 0 (0 disables the term)")
 
 
+VIEW_COMMANDS = ("rederive", "keep")
+
+
 @dataclass
 class AugmentConfig:
     rotations: list[float] = field(default_factory=lambda: [90.0, 180.0, 270.0])  # degrees; [] = off
+    # command of a rotated view: "rederive" = UniAD rule on the rotated GT trajectory; "keep" = the
+    # original command (it is relative to the ego's heading, which the rotation turns with the world)
+    command: str = "rederive"
+    # planner is told the ego's heading in the view (r for view r, 0 at inference): a learned embedding
+    # of (cos r, sin r) added to the ego queries; False: it must infer the view from the BEV features
+    heading_token: bool = False
+    start_step: int = 0  # training step from which the rotated views are added (a warm-up without them)
 
     def __post_init__(self):
+        if self.command not in VIEW_COMMANDS:
+            raise ValueError(f"model.augment.command={self.command!r} must be one of {VIEW_COMMANDS}")
+        if self.start_step < 0:
+            raise ValueError(f"model.augment.start_step={self.start_step} must be >= 0")
         turns = []
         for r in self.rotations:
             try:

@@ -3,7 +3,9 @@
 A view by r degrees rotates F_b with `rotate_bev`; its labels are rebuilt from the rotated sources,
 never rotated as labels: M is rotated and Y_obj recomputed with the same partition, the trajectory
 is rotated with `rotate_points`, direction labels come from the rotated trajectory, and the command
-is re-derived from it with the UniAD rule. Ego velocity and acceleration rotate as vectors.
+is either re-derived from it with the UniAD rule (`rederive`) or kept (`keep`: the command is relative
+to the ego's heading, and the rotation turns the ego with the world). Ego velocity and acceleration
+rotate as vectors.
 """
 
 from __future__ import annotations
@@ -28,7 +30,9 @@ def rotate_ego_status(ego_status: torch.Tensor, angle_deg: float) -> torch.Tenso
     return torch.cat([vel, acc, ego_status[:, 4:]], -1)
 
 
-def view_targets(batch: dict, partition, delta: float, angle_deg: float = 0.0) -> dict:
+def view_targets(
+    batch: dict, partition, delta: float, angle_deg: float = 0.0, command_rule: str = "rederive"
+) -> dict:
     """Labels of the view rotated by `angle_deg` (0 = the original view, labels as given)."""
     mask = batch["gt_traj_mask"]
     traj = batch["gt_traj"]
@@ -37,7 +41,8 @@ def view_targets(batch: dict, partition, delta: float, angle_deg: float = 0.0) -
     if angle_deg:
         traj = rotate_points(traj, math.radians(angle_deg))
         bev_mask = None if bev_mask is None else rotate_bev(bev_mask, angle_deg)
-        command = command_from_trajectory(traj, mask)
+        if command_rule == "rederive":
+            command = command_from_trajectory(traj, mask)
     return {
         "y_obj": None if bev_mask is None else partition.labels(bev_mask),
         "gt_traj": traj,

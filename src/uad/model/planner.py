@@ -3,7 +3,10 @@
 Ego query t attends to the angular queries Q_a^t of decoder step t (or to the BEV tokens in the
 no-angular ablation). PlanHead: each ego feature is fused with a command embedding (and, with
 `use_ego_status`, an ego-status embedding) by Linear-LayerNorm-ReLU, a regression MLP gives the
-per-step displacement and the cumulative sum over time gives P_traj [B, T, 2] in metres.
+per-step displacement and the cumulative sum over time gives P_traj [B, T, 2] in metres. Ego status
+is divided by fixed scales first (`EGO_STATUS_SCALE`: inputs of order one learn in few steps). With
+`heading_token`, an embedding of the ego's heading in the view (cos r, sin r; r = 0 outside the
+direction-aware views) is added to the ego queries, so a rotated view is not a guessing game.
 """
 
 from __future__ import annotations
@@ -13,15 +16,26 @@ from torch import nn
 
 from uad.data.batch import EGO_STATUS_FIELDS
 from uad.model.attention import MaskedCrossAttention
+from uad.model.can_bus import EGO_STATUS_SCALE
 from uad.model.config import PlannerConfig
 
 NUM_COMMANDS = 3
 
 
 class Planner(nn.Module):
-    def __init__(self, cfg: PlannerConfig, channels: int, steps: int, use_ego_status: bool, direction: bool):
+    def __init__(
+        self,
+        cfg: PlannerConfig,
+        channels: int,
+        steps: int,
+        use_ego_status: bool,
+        direction: bool,
+        heading_token: bool = False,
+    ):
         super().__init__()
         self.ego_queries = nn.Parameter(torch.randn(steps, channels) * 0.02)
+        self.heading_embed = nn.Linear(2, channels) if heading_token else None
+        self.register_buffer("ego_scale", torch.tensor(EGO_STATUS_SCALE), persistent=False)
         self.attn = MaskedCrossAttention(channels, cfg.heads)
         self.norm = nn.LayerNorm(channels)
         self.command_embed = nn.Embedding(NUM_COMMANDS, channels)
@@ -41,16 +55,27 @@ class Planner(nn.Module):
         )
         self.direction = nn.Linear(channels, 3) if direction else None  # not built when loss.dir = 0
 
-    def forward(self, queries: torch.Tensor, command: torch.Tensor, ego_status: torch.Tensor | None = None):
-        """queries [B, T, K, C] (Q_a^1..Q_a^T), command long [B] -> traj [B, T, 2], direction [B, T, 3] | None."""
+    def forward(
+        self,
+        queries: torch.Tensor,
+        command: torch.Tensor,
+        ego_status: torch.Tensor | None = None,
+        heading: torch.Tensor | None = None,
+    ):
+        """queries [B, T, K, C] (Q_a^1..Q_a^T), command long [B], heading [B] radians (None = 0)
+        -> traj [B, T, 2], direction [B, T, 3] | None."""
         b, t, _, c = queries.shape
         q = self.ego_queries[None].expand(b, -1, -1)  # (B, T, C)
+        if self.heading_embed is not None:
+            if heading is None:
+                heading = queries.new_zeros(b)
+            q = q + self.heading_embed(torch.stack([heading.cos(), heading.sin()], -1))[:, None]
         q = self.norm(q + self.attn(q[:, :, None], queries)[:, :, 0])  # ego query t <- Q_a^t
         parts = [q, self.command_embed(command)[:, None].expand(b, t, c)]
         if self.ego_embed is not None:
             if ego_status is None:
                 raise KeyError("model.use_ego_status=true but the batch has no 'ego_status'")
-            parts.append(self.ego_embed(ego_status)[:, None].expand(b, t, c))
+            parts.append(self.ego_embed(ego_status / self.ego_scale)[:, None].expand(b, t, c))
         deltas = self.regression(self.fuser(torch.cat(parts, -1)))  # (B, T, 2) per-step displacement
         direction = None if self.direction is None else self.direction(q)
         return deltas.cumsum(1), direction

@@ -11,6 +11,8 @@ model's output, so imi = 0 only drops the term.
 
 from __future__ import annotations
 
+import math
+
 import torch
 from torch import nn
 
@@ -40,7 +42,14 @@ class UAD(nn.Module):
         self.sectors = Partition(self.grid, cfg.theta, cfg.angular, c)
         self.angular = AngularPerception(cfg.perception, c, self.sectors.num_tokens, with_head=w.spat > 0)
         self.decoder = DreamingDecoder(cfg.decoder, c, cfg.num_steps, dream=w.drm > 0)
-        self.planner = Planner(cfg.planner, c, cfg.num_steps, cfg.use_ego_status, direction=w.dir > 0)
+        self.planner = Planner(
+            cfg.planner,
+            c,
+            cfg.num_steps,
+            cfg.use_ego_status,
+            direction=w.dir > 0,
+            heading_token=cfg.augment.heading_token,
+        )
         self._neighbours = self.sectors.neighbours(cfg.decoder.window)
         if cfg.channels_last:
             self.backbone.to(memory_format=torch.channels_last)
@@ -102,18 +111,19 @@ class UAD(nn.Module):
             part["queries"], part["features"], self.sectors.valid, self._neighbours, return_features
         )
 
-    def plan(self, queries, command, ego_status=None) -> dict:
-        traj, direction = self.planner(queries, command, ego_status if self.config.use_ego_status else None)
+    def plan(self, queries, command, ego_status=None, heading=None) -> dict:
+        ego = ego_status if self.config.use_ego_status else None
+        traj, direction = self.planner(queries, command, ego, heading)
         return {"traj": traj, "direction": direction}
 
-    def head(self, bev, command, ego_status=None) -> dict:
-        """Everything after F_b; run once per view."""
+    def head(self, bev, command, ego_status=None, heading=None) -> dict:
+        """Everything after F_b; run once per view (heading [B]: the ego's heading in the view, radians)."""
         part = self.partition(bev)
         dec = self.decode(part)
         out = {
             "objectness": part["objectness"],
             "kl": dec["kl"],
-            **self.plan(dec["queries"], command, ego_status),
+            **self.plan(dec["queries"], command, ego_status, heading),
         }
         return {k: v for k, v in out.items() if v is not None}
 
@@ -140,17 +150,21 @@ class UAD(nn.Module):
         return self.sectors.labels(bev_mask)
 
     # ---- objective ---------------------------------------------------------------------------
-    def loss(self, batch: dict, outputs: dict) -> tuple[torch.Tensor, dict]:
-        """L = sum_k w_k L_k over the views (original + rotations in training); terms are detached."""
+    def loss(self, batch: dict, outputs: dict, step: int | None = None) -> tuple[torch.Tensor, dict]:
+        """L = sum_k w_k L_k over the views (original + rotations in training, from training step
+        `augment.start_step` on when `step` is given); terms are detached."""
         cfg, w = self.config, self.config.loss
-        rotations = list(cfg.augment.rotations) if self.training else []
+        warming_up = step is not None and step < cfg.augment.start_step
+        rotations = list(cfg.augment.rotations) if self.training and not warming_up else []
         if rotations and "bev" not in outputs:
             raise KeyError("outputs have no 'bev': call forward in training mode before loss with rotations")
         views = [(0.0, outputs, view_targets(batch, self.sectors, cfg.delta))]
         for r in rotations:
-            tgt = view_targets(batch, self.sectors, cfg.delta, r)
+            tgt = view_targets(batch, self.sectors, cfg.delta, r, cfg.augment.command)
             ego = rotate_ego_status(batch["ego_status"], r) if cfg.use_ego_status else None
-            views.append((r, self.head(rotate_features(outputs["bev"], r), tgt["command"], ego), tgt))
+            heading = outputs["traj"].new_full((batch["command"].shape[0],), math.radians(r))
+            out = self.head(rotate_features(outputs["bev"], r), tgt["command"], ego, heading)
+            views.append((r, out, tgt))
         parts = {k: [] for k in TERMS}
         for _, out, tgt in views:
             if w.spat:

@@ -1,0 +1,62 @@
+"""The direction-aware views' options: the rotated view's command, the heading token, the warm-up."""
+
+import math
+
+import pytest
+import torch
+
+from uad.geometry import rotate_points
+from uad.model import UAD
+from uad.model.direction_aware import view_targets
+from uad.model.example_batch import example_batch, toy_config
+
+
+def make(**augment):
+    torch.manual_seed(0)
+    return UAD(toy_config(augment={"rotations": [90, 180, 270], **augment}))
+
+
+def batch():
+    return example_batch(batch_size=2, queue=1, image_hw=(64, 112), bev_size=20, seed=0)
+
+
+def test_rotated_view_command_is_rederived_or_kept():
+    b = batch()
+    model = make()
+    b["gt_traj"] = torch.tensor([[0.0, 2.0 * (t + 1)] for t in range(6)]).expand(2, 6, 2).clone()
+    b["command"] = torch.tensor([2, 2])  # STRAIGHT
+    rederived = view_targets(b, model.sectors, 1.2, 90.0, "rederive")
+    kept = view_targets(b, model.sectors, 1.2, 90.0, "keep")
+    # rotated by 90 degrees the straight drive goes to -x: the UniAD rule calls it LEFT
+    assert rederived["command"].tolist() == [1, 1] and kept["command"].tolist() == [2, 2]
+    expected = rotate_points(b["gt_traj"], math.radians(90.0))
+    assert torch.allclose(kept["gt_traj"], expected) and torch.equal(kept["direction"], rederived["direction"])
+    with pytest.raises(ValueError, match="model.augment.command='turn'"):
+        make(command="turn")
+
+
+def test_heading_token_changes_only_the_rotated_views():
+    b = batch()
+    model = make(heading_token=True).eval()
+    with torch.no_grad():
+        out = model(b)
+        bev = model.encode_bev(model.encode_images(b["images"]), b["lidar2img"], b["ego_motion"], (64, 112))
+        zero = model.head(bev, b["command"], heading=torch.zeros(2))
+        quarter = model.head(bev, b["command"], heading=torch.full((2,), math.pi / 2))
+    assert torch.allclose(out["traj"], zero["traj"], atol=1e-6)  # inference is the heading-0 view
+    assert not torch.allclose(zero["traj"], quarter["traj"])
+    assert "heading_embed.weight" not in dict(make().planner.named_parameters())
+
+
+def test_views_start_after_the_warm_up_step():
+    b = batch()
+    model = make(start_step=5).train()
+    calls = []
+    original = model.head
+    model.head = lambda *a, **k: calls.append(1) or original(*a, **k)
+    out = model(b)
+    calls.clear()
+    _, terms = model.loss(b, out, step=4)
+    assert calls == [] and float(terms["cons"]) == 0.0
+    _, terms = model.loss(b, out, step=5)
+    assert len(calls) == 3 and float(terms["cons"]) > 0.0
