@@ -19,8 +19,10 @@ seed: 42
 ckpt_path: ???
 # which split to evaluate
 split: val
-# per-command mean-trajectory baseline row (fitted on the train split)
-baseline: true
+# non-visual baseline rows scored beside the model (uad.baselines, fitted on the train split's
+# non-camera inputs and trajectories, no images); [] for none. The tables compare the model with the
+# one that reads its own non-camera inputs (ego_motion_mlp, or ego_state_mlp with ego status)
+baseline: [mean_trajectory, constant_velocity, ego_motion_mlp, ego_state_mlp]
 # with true, a checkpoint whose model config differs from the composed one is an error;
 # set false to evaluate the checkpoint's own architecture regardless
 strict_model_config: true

@@ -27,8 +27,10 @@ seed: 42
 ckpt_path: null
 # evaluate the best checkpoint on the val split after fitting
 evaluate: true
-# per-command mean-trajectory baseline row in the final tables (fitted on the train split)
-baseline: true
+# non-visual baseline rows scored beside the model (uad.baselines, fitted on the train split's
+# non-camera inputs and trajectories, no images); [] for none. The tables compare the model with the
+# one that reads its own non-camera inputs (ego_motion_mlp, or ego_state_mlp with ego status)
+baseline: [mean_trajectory, constant_velocity, ego_motion_mlp, ego_state_mlp]
 # ratio of the backbone's learning rate to the rest (BEVFormer / UniAD: 0.1)
 backbone_lr_mult: 0.1
 # open-loop metric protocols computed during validation and evaluation

@@ -16,7 +16,7 @@ from omegaconf import OmegaConf
 from train_helpers import REPO, TINY, run_script
 from uad import CONFIG_DIR
 from uad.ablations import TABLES, table_of
-from uad.evaluation import BASELINE_ROW, MODEL_ROW
+from uad.evaluation import MODEL_ROW, Evaluation
 
 CONF = Path(CONFIG_DIR)
 # keys that follow a row's value by interpolation or by the row's config-group choice
@@ -112,6 +112,14 @@ def _metrics(l2: float, col: float) -> dict:
     return row
 
 
+def _report(model: dict, same: dict, ego_status: bool = False) -> dict:
+    """A metrics.json as uad.evaluation writes it: the model row and its same-input baseline's row."""
+    name, title = ("ego_state_mlp", "Ego-state MLP") if ego_status else ("ego_motion_mlp", "Ego-motion MLP")
+    reads = ("ego_motion", "command", "ego_status") if ego_status else ("ego_motion", "command")
+    rows = {MODEL_ROW: model, title: same}
+    return Evaluation(rows, "ego" if ego_status else "strict", reads, name, {name: title}).to_json()
+
+
 def _job(root: Path, num: int, override: str, metrics: dict | None, error: str = "") -> None:
     job = root / str(num)
     (job / ".hydra").mkdir(parents=True)
@@ -124,7 +132,7 @@ def _job(root: Path, num: int, override: str, metrics: dict | None, error: str =
 
 def test_make_tables_marks_failed_and_missing_rows(tmp_path):
     mt = _make_tables()
-    _job(tmp_path, 0, "+rows/losses=imi", {MODEL_ROW: _metrics(3.25, 0.5), BASELINE_ROW: _metrics(9.0, 2.0)})
+    _job(tmp_path, 0, "+rows/losses=imi", _report(_metrics(3.25, 0.5), _metrics(9.0, 2.0)))
     _job(tmp_path, 1, "+rows/losses=all", None, "RuntimeError: loss is nan at step 7")
     path = mt.main([str(tmp_path), "--baseline"])
     md = path.read_text()
@@ -140,8 +148,10 @@ def test_make_tables_marks_failed_and_missing_rows(tmp_path):
         "6",
     ]  # the paper's six rows, in order
     assert "3.25" in lines["1"] and "failed" not in lines["1"]
-    assert lines["6"].count("failed") == 8 and lines["2"].count("missing") == 8
-    assert "9.00" in lines[BASELINE_ROW]
+    # the row's same-input baseline in three trailing columns: name, Avg L2, Avg collision
+    assert lines["1"].rstrip().endswith("| Ego-motion MLP | 9.00 | 2.00 |")
+    assert lines["6"].count("failed") == 8 + 3 and lines["2"].count("missing") == 8 + 3
+    assert "9.00" in lines["Ego-motion MLP"]  # --baseline: the baseline rows themselves
     assert "RuntimeError: loss is nan at step 7" in md
     tex = (tmp_path / "tables.tex").read_text()
     assert r"\label{tab:ablate-loss}" in tex and "failed" in tex and r"\checkmark" in tex
@@ -157,9 +167,22 @@ def test_make_tables_main_and_command_layouts(tmp_path):
     assert (
         ego.split("|")[3].strip() == "0.75" and ego.split("|")[7].strip() == "1.25"
     )  # BEV-Planner collision
+    assert ego.rstrip().endswith("| - | - | - | - |")  # a metrics.json from before the baselines package
+    # the ego-status row is compared with the ego-state MLP, in its block's columns (TemAvg L2, BEV-Planner col)
+    _job(tmp_path / "main2", 0, "+rows/main=uad", _report(_metrics(1.5, 0.25), _metrics(2.0, 0.5)))
+    _job(
+        tmp_path / "main2", 1, "+rows/main=uad_ego", _report(_metrics(0.75, 0.25), _metrics(0.5, 0.75), True)
+    )
+    md = mt.main([str(tmp_path / "main2"), "--fps", "none"]).read_text()
+    rows = [ln for ln in md.splitlines() if ln.startswith(("| UAD (Ours)", "| UAD‡⋄"))]
+    assert rows[0].rstrip().endswith("| Ego-motion MLP | 2.00 | 0.50 | - |")
+    assert rows[1].rstrip().endswith("| Ego-state MLP | 0.50 | 1.75 | - |")
     _job(tmp_path / "scenes", 0, "+rows/scenes=uad", {MODEL_ROW: _metrics(0.9, 0.2)})
     md = mt.main([str(tmp_path / "scenes")]).read_text()
     assert "go straight (10 samples)" in md and "| UAD* (Ours) | missing |" in md
+    _job(tmp_path / "scenes2", 0, "+rows/scenes=uad", _report(_metrics(0.9, 0.2), _metrics(1.25, 0.5)))
+    md = mt.main([str(tmp_path / "scenes2")]).read_text()
+    assert "| UAD (Ours): Ego-motion MLP (same inputs) | 1.25 | 0.50 |" in md
     assert r"\label{tab:ablate-dirsample}" in (tmp_path / "scenes" / "tables.tex").read_text()
 
 
@@ -200,7 +223,8 @@ def test_tiny_losses_sweep_end_to_end(tmp_path):
     )
     for line in (first, last):
         cells = [c.strip() for c in line.strip("|").split("|")][6:]
-        assert len(cells) == 8 and all(float(c) >= 0 for c in cells), line
+        assert len(cells) == 8 + 3 and all(float(c) >= 0 for c in cells[:8] + cells[9:]), line
+        assert cells[8] == "Ego-motion MLP", line  # the strict synthetic model's same-input baseline
     assert sum("missing" in ln for ln in lines) == 4 + 4  # rows 2-5 in the table and in the job list
     assert (tmp_path / "out" / "tables.tex").is_file()
 
@@ -224,8 +248,8 @@ def test_failed_jobs_do_not_stop_the_sweep(tmp_path):
         assert "backbone weights not found" in (sweep / n / "error.txt").read_text()
     md = _make_tables().main([str(sweep), "--fps", "none"]).read_text()
     cells = {ln.split("|")[1].strip(): ln for ln in md.splitlines() if ln.startswith("| ")}
-    assert cells["2"].count("failed") == 8 and cells["5"].count("failed") == 8
-    assert cells["1"].count("missing") == 8
+    assert cells["2"].count("failed") == 8 + 3 and cells["5"].count("failed") == 8 + 3
+    assert cells["1"].count("missing") == 8 + 3
     assert md.count("FileNotFoundError: backbone weights not found") == 2
 
 

@@ -1,4 +1,4 @@
-"""PlanningMetrics / ObjectnessMetrics accumulation, the mean-trajectory baseline and the tables."""
+"""PlanningMetrics / ObjectnessMetrics accumulation and the tables."""
 
 import json
 import math
@@ -11,7 +11,6 @@ import pytest
 import torch
 
 from uad.metrics import (
-    MeanTrajectoryBaseline,
     ObjectnessMetrics,
     PlanningMetrics,
     aggregate,
@@ -162,28 +161,6 @@ def test_objectness_per_command_and_figure(tmp_path):
     assert path.read_bytes()[:4] == b"\x89PNG"
     with pytest.raises(ValueError, match="probabilities in \\[0, 1\\]"):
         metric.update(probs * 3, target, torch.tensor([2, 1]))
-
-
-def test_mean_trajectory_baseline_per_command_over_valid_steps():
-    gt = torch.zeros(3, 6, 2)
-    gt[0] = 1.0
-    gt[1] = 3.0
-    gt[1, 5] = 100.0  # invalid step, ignored
-    gt[2] = -2.0
-    mask = torch.ones(3, 6)
-    mask[1, 5] = 0
-    batch = dict(gt_traj=gt, gt_traj_mask=mask, command=torch.tensor([2, 2, 1]))
-    baseline = MeanTrajectoryBaseline().fit([batch])
-    mean = baseline.mean
-    assert torch.allclose(mean[2, :5], torch.full((5, 2), 2.0)) and torch.allclose(mean[2, 5], torch.ones(2))
-    assert torch.allclose(mean[1], torch.full((6, 2), -2.0))
-    # RIGHT never seen: falls back to the all-command mean of each step
-    assert torch.allclose(mean[0, 0], torch.full((2,), 2.0 / 3))
-    pred = baseline.predict({"command": torch.tensor([1, 2])})
-    assert pred.shape == (2, 6, 2) and torch.equal(pred[0], mean[1])
-    restored = MeanTrajectoryBaseline()
-    restored.load_state_dict(baseline.state_dict())
-    assert torch.equal(restored.mean, mean)
 
 
 def _rows():

@@ -18,6 +18,7 @@ from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 from train_helpers import REPO, TINY, TINY_EVAL, compose_cfg, run_script
+from uad.baselines import BASELINES
 from uad.eval import evaluate
 from uad.lit import UADLitModule
 from uad.train import train
@@ -148,12 +149,22 @@ def test_train_writes_checkpoints_config_tables_and_figures(trained_run):
         "TemAvg",
         "BEV-Planner",
         "Per command",
-        "Mean-trajectory baseline",
-        "UAD (ours)",
+        "Where the expert brakes for an obstacle",
     ):
         assert heading in tables
-    rows = json.loads((out / "metrics.json").read_text())
-    assert set(rows) == {"UAD (ours)", "Mean-trajectory baseline"}
+    titles = [cls.title for cls in BASELINES.values()]
+    for protocol_block in tables.split("\n### ")[1:4]:  # the NoAvg, TemAvg and BEV-Planner tables
+        names = [ln.split("|")[1].strip() for ln in protocol_block.splitlines() if ln.startswith("| ")][1:]
+        assert names == ["UAD (ours)", *titles], protocol_block
+    comparison = (
+        "UAD vs the baseline with the same non-camera inputs (Ego-motion MLP, reads ego_motion, command)"
+    )
+    assert comparison in tables and "| ΔL2 Avg (m) |" in tables and "| ΔCol. Avg (%) |" in tables
+    report = json.loads((out / "metrics.json").read_text())
+    assert list(report["rows"]) == ["UAD (ours)", *titles]
+    assert report["same_input_baseline"] == "ego_motion_mlp" and report["input_setting"] == "strict"
+    for row in report["rows"].values():
+        assert row["braking/noavg/n"] + row["not_braking/noavg/n"] == row["noavg/n"]
     logged = (out / "csv" / "metrics.csv").read_text().splitlines()[0].split(",")
     for key in (
         "train/loss",
@@ -184,6 +195,9 @@ def test_eval_reproduces_train_time_metrics_and_refuses_other_models(trained_run
         assert value == pytest.approx(objects["rows"]["UAD (ours)"][key], rel=1e-5, abs=1e-6, nan_ok=True), (
             key
         )
+    # the baselines are refitted in the eval process with the same seed: the same numbers
+    for key, value in rows["Ego-motion MLP"].items():
+        assert value == pytest.approx(objects["rows"]["Ego-motion MLP"][key], rel=1e-5, nan_ok=True), key
     assert (tmp_path / "eval" / "metrics.json").is_file() and (tmp_path / "eval" / "tables.md").is_file()
     other = compose_cfg(
         "eval",
@@ -228,9 +242,9 @@ def test_ddp_sim_trains_and_evaluates_in_two_processes(tmp_path):
     assert result.returncode == 0, result.stderr[-3000:]
     log = result.stdout + result.stderr
     assert "Starting with 2 processes" in log
-    rows = json.loads((run_dir / "metrics.json").read_text())
-    # 1 val scene, limit 2 batches of 2 per rank, 2 ranks: the metrics saw 8 samples
-    assert rows["UAD (ours)"]["noavg/n"] == 8
+    rows = json.loads((run_dir / "metrics.json").read_text())["rows"]
+    # 1 val scene, limit 2 batches of 2 per rank, 2 ranks: the metrics (model and baselines) saw 8 samples
+    assert len(rows) == 5 and all(row["noavg/n"] == 8 for row in rows.values())
     assert (
         sorted(p.name for p in tmp_path.iterdir()) == ["ddp", "logs"]
         and not (tmp_path / "logs").exists()

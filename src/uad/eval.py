@@ -1,6 +1,7 @@
 """`python eval.py ckpt_path=... [data=...]`: every protocol on one split of a checkpoint.
 
-Writes metrics.json, tables.md and the objectness PR/ROC figure into the run directory. A checkpoint
+Writes metrics.json, tables.md and the objectness PR/ROC figure into the run directory, with every
+non-visual baseline of `baseline=[...]` scored on the same batches. A checkpoint
 whose model config differs from the composed one is refused, naming each differing key.
 """
 
@@ -35,16 +36,25 @@ def evaluate(cfg: DictConfig) -> tuple[dict, dict]:
     lit = UADLitModule(model=saved_model, metrics=OmegaConf.to_container(cfg.metrics, resolve=True))
     datamodule = instantiate(cfg.data)
     trainer: L.Trainer = instantiate(cfg.trainer, logger=False, callbacks=[], enable_checkpointing=False)
-    rows = run_evaluation(trainer, lit, datamodule, ckpt_path, split=cfg.split, baseline=cfg.baseline)
+    evaluation = run_evaluation(
+        trainer, lit, datamodule, ckpt_path, split=cfg.split, baselines=cfg.baseline, seed=cfg.seed
+    )
     stage = "test" if cfg.split == "test" else "val"
     markdown = write_report(
-        rows,
+        evaluation,
         Path(cfg.paths.output_dir),
         title=f"{ckpt_path} ({cfg.split})",
         objectness_curves=lit.objectness_curves.get(stage),
     )
     rank_zero_info(f"\n{markdown}")
-    return rows, {"cfg": cfg, "model": lit, "datamodule": datamodule, "trainer": trainer}
+    objects = {
+        "cfg": cfg,
+        "model": lit,
+        "datamodule": datamodule,
+        "trainer": trainer,
+        "evaluation": evaluation,
+    }
+    return evaluation.rows, objects
 
 
 @hydra.main(version_base="1.3", config_path=CONFIG_DIR, config_name="eval")

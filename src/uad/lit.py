@@ -8,12 +8,20 @@ import lightning as L
 import torch
 
 from uad.checkpoint import close_finished_epoch
+from uad.metrics.breakdown import FlagBreakdown, flags_of
 from uad.optim import param_groups
+
+STAGES = ("val", "test")
 
 
 class UADLitModule(L.LightningModule):
     """Builds `uad.model.UAD` from a plain config dict (stored in the checkpoint), trains it with
-    `model.loss`, and accumulates the open-loop and objectness metrics on val/test."""
+    `model.loss`, and accumulates the open-loop and objectness metrics on val/test.
+
+    Non-visual baselines given to `set_baselines` are scored on the same val/test batches in the same
+    pass (no extra rendering); they are not parameters, and training never reads them. After each
+    val/test epoch `results[stage]` holds every row's flat metrics: {"model": ..., baseline name: ...}.
+    """
 
     def __init__(
         self,
@@ -36,16 +44,23 @@ class UADLitModule(L.LightningModule):
             "protocols": tuple(metrics.get("protocols", ("uniad", "temavg", "bevplanner"))),
             "by_command": bool(metrics.get("by_command", True)),
         }
-        self.planning = torch.nn.ModuleDict({stage: self._planning_metrics() for stage in ("val", "test")})
-        self.objectness = torch.nn.ModuleDict(
-            {stage: self._objectness_metrics() for stage in ("val", "test")}
-        )
-        # optional per-command mean-trajectory baseline scored on the same batches (not a parameter)
-        self.baseline = None
-        self.baseline_planning = torch.nn.ModuleDict(
-            {stage: self._planning_metrics() for stage in ("val", "test")}
-        )
+        self.planning = torch.nn.ModuleDict({stage: self._planning_metrics() for stage in STAGES})
+        self.objectness = torch.nn.ModuleDict({stage: self._objectness_metrics() for stage in STAGES})
+        self.set_baselines({})
+        self.results: dict = {}
         self.objectness_curves: dict = {}
+
+    def set_baselines(self, baselines: dict) -> None:
+        """Score these fitted baselines ({name: `uad.baselines.Baseline`}) beside the model on val/test."""
+        self.baselines = dict(baselines)
+        rows = ("model", *self.baselines)
+        self.baseline_planning = torch.nn.ModuleDict(
+            {s: torch.nn.ModuleDict({n: self._planning_metrics() for n in self.baselines}) for s in STAGES}
+        )
+        # NoAvg on the samples where the expert brakes for an obstacle vs the rest (synthetic town)
+        self.braking = torch.nn.ModuleDict(
+            {s: torch.nn.ModuleDict({r: FlagBreakdown("braking") for r in rows}) for s in STAGES}
+        )
 
     def _planning_metrics(self):
         from uad.metrics import PlanningMetrics
@@ -62,7 +77,7 @@ class UADLitModule(L.LightningModule):
 
     def training_step(self, batch: dict, batch_idx: int) -> torch.Tensor:
         outputs = self.model(batch)
-        total, terms = self.model.loss(batch, outputs)
+        total, terms = self.model.loss(batch, outputs, step=self.global_step)
         if not torch.isfinite(total):
             values = ", ".join(f"{k}={float(v):.4g}" for k, v in terms.items())
             raise FloatingPointError(
@@ -85,9 +100,16 @@ class UADLitModule(L.LightningModule):
 
     def _evaluation_step(self, stage: str, batch: dict) -> dict:
         outputs = self.model(batch)
+        braking = flags_of(batch, "braking")  # bool [B], or None for a source without the flag
         self.planning[stage].update(outputs["traj"], batch)
-        if self.baseline is not None:
-            self.baseline_planning[stage].update(self.baseline.predict(batch).to(outputs["traj"]), batch)
+        if braking is not None:
+            self.braking[stage]["model"].update(outputs["traj"], batch, braking)
+        for name, baseline in self.baselines.items():
+            # a baseline is handed only the keys it reads, as the model only its inputs
+            pred = baseline.predict({k: batch[k] for k in baseline.reads}).to(outputs["traj"])
+            self.baseline_planning[stage][name].update(pred, batch)
+            if braking is not None:
+                self.braking[stage][name].update(pred, batch, braking)
         if "objectness" in outputs and "bev_mask" in batch:
             probs = torch.sigmoid(outputs["objectness"])
             self.objectness[stage].update(
@@ -102,19 +124,28 @@ class UADLitModule(L.LightningModule):
         return self._evaluation_step("test", batch)
 
     def _log_epoch(self, stage: str) -> None:
-        # metric states are sums reduced across ranks inside compute(): every rank logs the same value
-        values = {f"{stage}/{k}": v for k, v in self.planning[stage].compute().items()}
+        # metric states are sums reduced across ranks inside compute(): every rank has the same values
+        results = {"model": self.planning[stage].compute()}
         if self.objectness[stage].update_count:
-            values.update({f"{stage}/{k}": v for k, v in self.objectness[stage].compute().items()})
+            results["model"].update(self.objectness[stage].compute())
             self.objectness_curves[stage] = self.objectness[stage].curves()
-        if self.baseline is not None:
+        for name in self.baselines:
+            results[name] = self.baseline_planning[stage][name].compute()
+        for row, metric in self.braking[stage].items():
+            if metric.update_count:
+                results[row].update(metric.compute())
+        self.results[stage] = results
+        # the logger gets every model metric and each baseline's headline numbers
+        values = {f"{stage}/{k}": v for k, v in results["model"].items()}
+        for name in self.baselines:
             values.update(
-                {f"{stage}_baseline/{k}": v for k, v in self.baseline_planning[stage].compute().items()}
+                {f"{stage}_baseline/{name}/{k}": results[name][k] for k in ("noavg/l2_avg", "noavg/col_avg")}
             )
         self.log_dict(
             {k: torch.as_tensor(v, dtype=torch.float32) for k, v in values.items()}, sync_dist=False
         )
-        for metric in (self.planning[stage], self.objectness[stage], self.baseline_planning[stage]):
+        metrics = [self.planning[stage], self.objectness[stage], *self.baseline_planning[stage].values()]
+        for metric in [*metrics, *self.braking[stage].values()]:
             metric.reset()
 
     def on_validation_epoch_end(self) -> None:

@@ -1,4 +1,6 @@
-"""`python train.py [experiment=...]`: fit, then evaluate the best checkpoint on the val split.
+"""`python train.py [experiment=...]`: fit, then evaluate the best checkpoint on the val split beside
+the non-visual baselines (`baseline=[...]`, fitted after the fit on the train split: training never
+reads them).
 
 `train(cfg)` is linear: data, model, callbacks, loggers, trainer, fit, evaluate; it returns
 `(metrics, objects)` so tests can call it in-process.
@@ -16,7 +18,7 @@ from omegaconf import DictConfig, OmegaConf, open_dict
 
 from uad import CONFIG_DIR, ddp_hydra
 from uad.checkpoint import config_differences, load_checkpoint, resolve_ckpt_path, run_dir_of
-from uad.evaluation import run_evaluation, write_report
+from uad.evaluation import MODEL_ROW, run_evaluation, write_report
 from uad.instantiate import instantiate_callbacks, instantiate_loggers
 from uad.lit import UADLitModule
 
@@ -40,10 +42,6 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
         backbone_lr_mult=cfg.backbone_lr_mult,
         metrics=OmegaConf.to_container(cfg.metrics, resolve=True),
     )
-    if cfg.baseline:
-        from uad.evaluation import fit_baseline
-
-        lit.baseline = fit_baseline(datamodule)
     callbacks = instantiate_callbacks(cfg.get("callbacks"))
     loggers = instantiate_loggers(cfg.get("logger"))
     trainer: L.Trainer = instantiate(cfg.trainer, callbacks=callbacks, logger=loggers or False)
@@ -56,16 +54,24 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
         metrics = {k: float(v) for k, v in trainer.callback_metrics.items()}
         if cfg.evaluate:
             best = _checkpoint_to_evaluate(trainer, output_dir)
-            rows = run_evaluation(trainer, lit, datamodule, best, split="val", baseline=cfg.baseline)
+            evaluation = run_evaluation(
+                trainer, lit, datamodule, best, split="val", baselines=cfg.baseline, seed=cfg.seed
+            )
+            rows = evaluation.rows
             markdown = write_report(
-                rows,
+                evaluation,
                 output_dir,
                 title=f"{cfg.run_name} (val)",
                 objectness_curves=lit.objectness_curves.get("val"),
             )
             rank_zero_info(f"\nbest checkpoint: {best}\n\n{markdown}")
-            metrics.update({f"eval/{k}": v for k, v in rows["UAD (ours)"].items()})
-            objects["rows"], objects["evaluated_ckpt"] = rows, best
+            metrics.update({f"eval/{k}": v for k, v in rows[MODEL_ROW].items()})
+            if evaluation.same_input_row is not None:
+                same = rows[evaluation.same_input_row]
+                metrics.update(
+                    {f"eval/same_input_baseline/{k}": same[k] for k in ("noavg/l2_avg", "noavg/col_avg")}
+                )
+            objects.update(rows=rows, evaluation=evaluation, evaluated_ckpt=best)
     finally:
         _finish_wandb(loggers)
         ddp_hydra.end_job(ddp_env)

@@ -1,9 +1,10 @@
 """Open-loop planning metrics matching UniAD (NoAvg), ST-P3/VAD (TemAvg) and BEV-Planner, the
-angular-objectness metrics, the mean-trajectory baseline and the paper-layout tables (docs/metrics.md).
+angular-objectness metrics, a per-flag breakdown and the paper-layout tables (docs/metrics.md).
+The non-visual baselines scored with these metrics live in `uad.baselines`.
 """
 
 from uad.metrics.aggregate import HORIZONS, PROTOCOL_KEYS, PROTOCOLS, aggregate
-from uad.metrics.baseline import MeanTrajectoryBaseline
+from uad.metrics.breakdown import FlagBreakdown, flags_of
 from uad.metrics.objectness import ObjectnessMetrics, plot_objectness_curves
 from uad.metrics.occupancy import (
     FINE_GRID,
@@ -18,17 +19,27 @@ from uad.metrics.planning import (
     l2_per_step,
 )
 from uad.metrics.planning_metrics import PlanningMetrics
-from uad.metrics.tables import command_table, latex_table, protocol_table, protocol_tables
+from uad.metrics.tables import (
+    braking_table,
+    command_table,
+    comparison_table,
+    latex_table,
+    protocol_table,
+    protocol_tables,
+)
 
 __all__ = [
     "FINE_GRID",
     "HORIZONS",
     "PROTOCOLS",
     "PROTOCOL_KEYS",
-    "MeanTrajectoryBaseline",
+    "FlagBreakdown",
     "ObjectnessMetrics",
     "PlanningMetrics",
     "aggregate",
+    "braking_table",
+    "comparison_table",
+    "flags_of",
     "boundary_from_polygons",
     "command_table",
     "collisions_bevplanner",

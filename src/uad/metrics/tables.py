@@ -5,6 +5,9 @@
   as Tab. 1 repeats it in its NoAvg and TemAvg blocks; they are left out when no row has one.
 * `protocol_tables`: the three protocol tables with headings.
 * `command_table`: Avg L2 / Avg Col per command plus overall, with sample counts (Tab. 7).
+* `braking_table`: the same on the samples where the expert brakes for an obstacle vs the others.
+* `comparison_table`: model minus its same-input baseline, Avg L2 / Avg Col, overall, per command
+  and on the braking split.
 * `latex_table`: the booktabs variant of `protocol_table` for the ablation scripts.
 Missing or NaN values print as "-"; a string value prints as is (make_tables.py: "failed", "missing").
 Extra columns (`lead` before the metrics, `trail` after them: {title: one cell per row}) carry an
@@ -29,6 +32,7 @@ COMMAND_COLUMNS = (
     ("right", "turn right"),
     ("", "Overall"),
 )
+BREAKDOWN_COLUMNS = (("braking", "expert brakes for an obstacle"), ("not_braking", "other samples"))
 _SUFFIXES = [f"{h}s" for h in HORIZONS] + ["avg"]
 
 
@@ -62,7 +66,7 @@ def protocol_table(
     lead: Mapping[str, Sequence[str]] | None = None,
     trail: Mapping[str, Sequence[str]] | None = None,
 ) -> str:
-    """Markdown table, one row per method: {"UAD (ours)": metrics, "Mean-trajectory baseline": ...}."""
+    """Markdown table, one row per method: {"UAD (ours)": metrics, "Mean trajectory": ...}."""
     groups = _columns(rows, protocol)
     lead, trail = dict(lead or {}), dict(trail or {})
     metric_head = [f"{title} {s.replace('avg', 'Avg')}" for title, keys in groups for s in _SUFFIXES]
@@ -88,28 +92,61 @@ def protocol_tables(
     return "\n\n".join(parts) + "\n"
 
 
-def command_table(rows: Mapping[str, Mapping], protocol: str = "uniad", digits: int = 2) -> str:
-    """Tab. 7 layout: per command (and overall) Avg. L2 (m) and Avg. Col. (%), sample counts in the header."""
+def command_table(
+    rows: Mapping[str, Mapping], protocol: str = "uniad", digits: int = 2, columns=COMMAND_COLUMNS
+) -> str:
+    """Tab. 7 layout: per command (and overall) Avg. L2 (m) and Avg. Col. (%), sample counts in the header.
+
+    `columns` are (key prefix, title) pairs: another grouping of the same flat metrics."""
     check_protocol(protocol)
     key = PROTOCOL_KEYS[protocol]
     first = next(iter(rows.values()), {})
     head = ["Method"]
-    for group, title in COMMAND_COLUMNS:
-        prefix = f"{group}/" if group else ""
-        n = first.get(f"{prefix}{key}/n")
-        count = f" ({int(n)} samples)" if n is not None and not math.isnan(n) else ""
+    for group, title in columns:
+        n = first.get(f"{_prefix(group)}{key}/n")
+        count = f" ({int(n)} samples)" if _number(n) else ""
         head += [f"{title}{count} Avg. L2 (m)", f"{title} Avg. Col. (%)"]
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join([":---"] + ["---:"] * (len(head) - 1)) + "|"]
     for name, metrics in rows.items():
         cells = []
-        for group, _ in COMMAND_COLUMNS:
-            prefix = f"{group}/" if group else ""
+        for group, _ in columns:
             cells += [
-                _fmt(metrics.get(f"{prefix}{key}/l2_avg"), digits),
-                _fmt(metrics.get(f"{prefix}{key}/col_avg"), digits),
+                _fmt(metrics.get(f"{_prefix(group)}{key}/l2_avg"), digits),
+                _fmt(metrics.get(f"{_prefix(group)}{key}/col_avg"), digits),
             ]
         lines.append("| " + " | ".join([name, *cells]) + " |")
     return "\n".join(lines) + "\n"
+
+
+def braking_table(rows: Mapping[str, Mapping], flag: str = "braking", digits: int = 2) -> str:
+    """Avg L2 / Avg Col (NoAvg) of every row where the expert brakes for an obstacle and elsewhere
+    (keys of `uad.metrics.FlagBreakdown`); "" when no row has them (a source without the flag)."""
+    if not any(f"{flag}/noavg/n" in m for m in rows.values()):
+        return ""
+    return command_table(rows, "uniad", digits, columns=BREAKDOWN_COLUMNS)
+
+
+def comparison_table(model: Mapping, baseline: Mapping, digits: int = 2) -> str:
+    """Model minus baseline (NoAvg Avg L2 in m, Avg Col in %; negative = the model is better), overall,
+    per command and, when both carry it, on the braking split."""
+    columns = [COMMAND_COLUMNS[-1], *COMMAND_COLUMNS[:-1]]
+    columns += [c for c in BREAKDOWN_COLUMNS if f"{c[0]}/noavg/n" in model and f"{c[0]}/noavg/n" in baseline]
+    head = [""]
+    for group, title in columns:
+        n = model.get(f"{_prefix(group)}noavg/n")
+        head.append(f"{title} ({int(n)})" if _number(n) else title)
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join([":---"] + ["---:"] * len(columns)) + "|"]
+    for quantity, title in (("l2_avg", "ΔL2 Avg (m)"), ("col_avg", "ΔCol. Avg (%)")):
+        cells = []
+        for group, _ in columns:
+            a, b = (m.get(f"{_prefix(group)}noavg/{quantity}") for m in (model, baseline))
+            cells.append(f"{float(a) - float(b):+.{digits}f}" if _number(a) and _number(b) else "-")
+        lines.append("| " + " | ".join([title, *cells]) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _prefix(group: str) -> str:
+    return f"{group}/" if group else ""
 
 
 def latex_table(

@@ -125,17 +125,29 @@ class NuScenesDataset(torch.utils.data.Dataset):
     def __len__(self) -> int:
         return len(self.keyframes)
 
-    def trajectory_targets(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """GT trajectories [S, T, 2], masks [S, T] and commands [S] of the split from the index alone
-        (no images): what the mean-trajectory baseline is fitted on."""
-        ends = self.index["scene_start"][self.index["scene"][self.keyframes] + 1]
-        pairs = [
-            future_trajectory(self.index["lidar2global"], int(k), int(e))
-            for k, e in zip(self.keyframes, ends)
-        ]
-        traj = torch.from_numpy(np.stack([p[0] for p in pairs])).float()
-        mask = torch.from_numpy(np.stack([p[1] for p in pairs])).float()
-        return traj, mask, command_from_trajectory(traj, mask)
+    def planning_inputs(self) -> dict[str, torch.Tensor]:
+        """The non-camera inputs and the expert trajectory of every keyframe of the split from the
+        index alone (no images): what the non-visual baselines are fitted on (`uad.baselines`).
+        ego_motion [S, Q, 4, 4], ego_status [S, 6], command [S], gt_traj [S, T, 2], gt_traj_mask [S, T]."""
+        ix = self.index
+        scenes = ix["scene"][self.keyframes]
+        firsts, ends = ix["scene_start"][scenes], ix["scene_start"][scenes + 1]
+        motions, trajs, masks = [], [], []
+        for k, first, end in zip(self.keyframes, firsts, ends):
+            frames = queue_frames(int(k), int(first), self.queue_length)
+            motions.append(ego_motion(ix["lidar2global"], frames, int(k)))
+            traj, mask = future_trajectory(ix["lidar2global"], int(k), int(end))
+            trajs.append(traj)
+            masks.append(mask)
+        traj = torch.from_numpy(np.stack(trajs)).float()
+        mask = torch.from_numpy(np.stack(masks)).float()
+        return {
+            "ego_motion": torch.from_numpy(np.stack(motions)).float(),
+            "ego_status": torch.from_numpy(ix["ego_status"][self.keyframes].copy()).float(),
+            "command": command_from_trajectory(traj, mask),
+            "gt_traj": traj,
+            "gt_traj_mask": mask,
+        }
 
     def __getitem__(self, i: int) -> dict:
         ix = self.index

@@ -178,17 +178,14 @@ class SyntheticTownDataset(Dataset):
         self.timings["samples"] += 1
         return sample
 
-    def trajectory_targets(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """GT trajectories [S, T, 2], masks [S, T] and commands [S] of the whole split, without
-        rendering (simulation only): what the mean-trajectory baseline is fitted on."""
-        trajs, masks = [], []
-        for index in range(len(self)):
-            scene_index, frame = self.locate(index)
-            traj, mask = targets.trajectory(self.scene(scene_index), frame)
-            trajs.append(traj)
-            masks.append(mask)
-        traj, mask = torch.stack(trajs), torch.stack(masks)
-        return traj, mask, command_from_trajectory(traj, mask)
+    def planning_inputs(self) -> dict[str, torch.Tensor]:
+        """The non-camera inputs and the expert trajectory of every sample of the split, without
+        rendering (from `annotations`): what the non-visual baselines are fitted on (`uad.baselines`).
+        ego_motion [S, Q, 4, 4], ego_status [S, 6], command [S], gt_traj [S, T, 2], gt_traj_mask [S, T].
+        Simulates every scene not yet cached (about 0.3 s each)."""
+        keys = ("ego_motion", "ego_status", "command", "gt_traj", "gt_traj_mask")
+        samples = [self.annotations(i) for i in range(len(self))]
+        return {k: torch.stack([s[k] for s in samples]) for k in keys}
 
     def annotations(self, index: int, rasters: bool = False) -> dict:
         """The simulation-only part of a sample (no pixels): trajectory, command, status, 3D boxes, meta;

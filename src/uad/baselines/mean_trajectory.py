@@ -1,4 +1,4 @@
-"""Per-command mean-trajectory baseline: the "does the model use the cameras at all" row of every table.
+"""Per-command mean trajectory: the "does the model use the cameras at all" row of every table.
 
 Fitted on the train split: for each command and step, the mean of `gt_traj` over the valid steps.
 It sees only the command, so a planner that perceives the scene must beat it. A command never seen
@@ -7,31 +7,32 @@ in training falls back to the all-command mean of that step (0 where no step was
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-
 import torch
 
+from uad.baselines.base import FIT_KEYS, Baseline
 from uad.geometry.driving import COMMAND_NAMES
 
 
-class MeanTrajectoryBaseline:
-    """`fit(batches)` then `predict(batch) -> [B, T, 2]`; evaluated by the same `PlanningMetrics`."""
+class MeanTrajectoryBaseline(Baseline):
+    name = "mean_trajectory"
+    title = "Mean trajectory"
+    reads = ("command",)
+    description = "per-command mean of the train split"
 
     def __init__(self, num_steps: int = 6):
-        self.num_steps = num_steps
+        super().__init__(num_steps)
         self.sums = torch.zeros(len(COMMAND_NAMES), num_steps, 2, dtype=torch.float64)
         self.counts = torch.zeros(len(COMMAND_NAMES), num_steps, dtype=torch.float64)
 
-    def fit(self, batches: Iterable[dict]) -> MeanTrajectoryBaseline:
-        """Accumulate over an iterable of batches (gt_traj [B, T, 2], gt_traj_mask [B, T], command [B])."""
-        for batch in batches:
-            traj, mask, command = batch["gt_traj"], batch["gt_traj_mask"], batch["command"].long()
-            if traj.shape[1] != self.num_steps:
-                raise ValueError(f"baseline expects {self.num_steps} steps, gt_traj has {traj.shape[1]}")
-            valid = (mask > 0).double()  # (B, T)
-            onehot = torch.nn.functional.one_hot(command, len(COMMAND_NAMES)).double()  # (B, 3)
-            self.sums += torch.einsum("bc,bt,btd->ctd", onehot, valid, traj.double())
-            self.counts += torch.einsum("bc,bt->ct", onehot, valid)
+    def fit(self, inputs: dict, seed: int = 0) -> MeanTrajectoryBaseline:
+        """Accumulate gt_traj [S, T, 2] over the valid steps (gt_traj_mask [S, T]) per command [S]."""
+        data = self.inputs_of(inputs, FIT_KEYS)
+        traj, mask, command = data["gt_traj"], data["gt_traj_mask"], data["command"].long()
+        self.check_steps(traj)
+        valid = (mask > 0).double()  # (S, T)
+        onehot = torch.nn.functional.one_hot(command, len(COMMAND_NAMES)).double()  # (S, 3)
+        self.sums += torch.einsum("bc,bt,btd->ctd", onehot, valid, traj.double())
+        self.counts += torch.einsum("bc,bt->ct", onehot, valid)
         return self
 
     @property
@@ -42,8 +43,8 @@ class MeanTrajectoryBaseline:
         return torch.where(self.counts[..., None] > 0, per_command, overall).float()
 
     def predict(self, batch: dict) -> torch.Tensor:
-        command = batch["command"].long()
-        return self.mean.to(command.device)[command]
+        command = self.inputs_of(batch)["command"].long()
+        return self.mean.to(command.device)[command]  # (B, T, 2)
 
     def state_dict(self) -> dict:
         return {"sums": self.sums.clone(), "counts": self.counts.clone()}
