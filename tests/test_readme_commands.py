@@ -1,0 +1,250 @@
+"""Every command of README.md's command table, run the way a user runs it, at toy size.
+
+Each test starts the real script in a subprocess from the repo root (`python <script> ...`), shrunk by
+Hydra overrides or flags only (tiny scene counts, `limit=`, few `iterations`, output in tmp dirs), and
+checks the exit code and what the command is for: the files it writes and the table it prints. The
+nuScenes commands run on the fixture the tests write (tests/nuscenes_fixture.py), the GroundingDINO
+command on the tiny GroundingDINO of tests/test_labels_cache.py. Where another module already runs the
+exact command, the table names that test instead of running it twice.
+
+| README command | test |
+|---|---|
+| `make train` | test_make_targets_run_the_documented_commands, test_train_synthetic_trains_evaluates_and_prints_tables |
+| `make test` | test_make_targets_run_the_documented_commands |
+| `python train.py experiment=uad_base trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes` | test_train_uad_base_ddp_on_the_nuscenes_fixture |
+| `python train.py -m ablation=losses [experiment=synthetic]` | tests/test_ablations.py::test_tiny_losses_sweep_end_to_end |
+| `python scripts/make_tables.py <multirun dir>` | test_make_tables_collects_a_multirun |
+| `python eval.py ckpt_path=<ckpt or run dir or last> [data=…]` | test_eval_last_checkpoint_reproduces_the_train_time_metrics |
+| `python scripts/pseudo_labels.py data=nuscenes detector=grounding_dino data.dataset.root=…` | test_pseudo_labels_grounding_dino_on_the_nuscenes_fixture |
+| `python scripts/prepare_nuscenes.py --root /data/nuscenes --version v1.0-trainval` | test_prepare_nuscenes_writes_the_index |
+| `python scripts/preview.py data=synthetic out=preview.png` | test_preview_writes_a_png |
+| `python scripts/benchmark.py mode=latency model=uad_tiny` | test_benchmark_latency_uad_tiny |
+| `python scripts/data_stats.py --split val` | test_data_stats_prints_the_split_statistics |
+| `python scripts/label_quality.py` | test_label_quality_prints_the_table |
+
+`test_every_readme_command_has_a_test` fails when the README lists a command this table does not
+name, or when the table names a test that does not exist.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+import yaml
+from PIL import Image
+
+import test_labels_cache
+from train_helpers import REPO, TINY, TINY_EVAL, run_script
+from uad.evaluation import MODEL_ROW, read_metrics
+
+tiny_gdino = test_labels_cache.tiny_gdino  # the module fixture: a GroundingDINO built offline, reused
+
+# the toy model of train_helpers.TINY without its data/trainer part, for scripts that only build a model
+TOY_MODEL = [o for o in TINY if o.startswith("model.")]
+# one train and one val batch of one sample: what a command needs to show it trains and evaluates
+ONE_STEP = [
+    "data.batch_size=1",
+    "trainer.limit_train_batches=1",
+    "trainer.limit_val_batches=1",
+    "callbacks.visualization=null",
+    "logger=csv",
+    "baseline=[mean_trajectory]",
+]
+NUSCENES = ["data=nuscenes", "data.dataset.version=v1.0-mini", "data.num_workers=0"]
+
+
+def ok(proc: subprocess.CompletedProcess) -> str:
+    """stdout + stderr of a command that must have exited 0 (its log tail in the failure message)."""
+    log = proc.stdout + proc.stderr
+    assert proc.returncode == 0, log[-4000:]
+    return log
+
+
+def readme_commands() -> list[str]:
+    """The backticked commands in the first column of README.md's `## Commands` table."""
+    text = (REPO / "README.md").read_text()
+    section = text.split("\n## Commands", 1)[1].split("\n## ", 1)[0]
+    rows = [ln for ln in section.splitlines() if ln.startswith("|")][2:]  # skip header and separator
+    return [cmd for row in rows for cmd in re.findall(r"`([^`]+)`", row.split("|")[1])]
+
+
+def documented_tests() -> dict[str, list[str]]:
+    """README command -> test names, from the table in this module's docstring."""
+    rows = [ln for ln in __doc__.splitlines() if ln.startswith("| `")]
+    table = {}
+    for row in rows:
+        command, tests = (cell.strip() for cell in row.strip("|").split("|"))
+        table[command.strip("`")] = [t.strip() for t in tests.split(",")]
+    return table
+
+
+def test_every_readme_command_has_a_test():
+    commands, table = readme_commands(), documented_tests()
+    assert len(commands) >= 12, commands  # the parser still finds the table
+    untested = [c for c in commands if c not in table]
+    assert not untested, f"README commands without a test in {Path(__file__).name}'s table: {untested}"
+    for command, tests in table.items():
+        for name in tests:
+            path, _, func = name.rpartition("::")
+            if path:
+                assert f"def {func}(" in (REPO / path).read_text(), f"{command}: {name} does not exist"
+            else:
+                assert callable(globals().get(name)), f"{command}: {name} is not a test of this module"
+
+
+def test_make_targets_run_the_documented_commands():
+    """`make train` runs `train.py experiment=synthetic` (the toy run below), `make test` runs pytest."""
+    train = ok(
+        subprocess.run(["make", "-n", "train", "ARGS=seed=7"], cwd=REPO, capture_output=True, text=True)
+    )
+    assert ".venv/bin/python train.py experiment=synthetic seed=7" in train
+    test = ok(subprocess.run(["make", "-n", "test", "ARGS=-q"], cwd=REPO, capture_output=True, text=True))
+    assert ".venv/bin/python -m pytest -q" in test and "make test" in (REPO / ".ci" / "run").read_text()
+
+
+@pytest.fixture(scope="module")
+def synthetic_run(tmp_path_factory):
+    """`python train.py experiment=synthetic` (what `make train` runs) at toy size, in the default layout
+    <paths.log_dir>/train/synthetic/runs/<timestamp>: (log dir, run dir, printed log)."""
+    logs = tmp_path_factory.mktemp("readme") / "logs"
+    proc = run_script(["train.py", "experiment=synthetic", *TINY, *ONE_STEP, f"paths.log_dir={logs}"], REPO)
+    log = ok(proc)
+    (run_dir,) = (logs / "train" / "synthetic" / "runs").iterdir()
+    return logs, run_dir, log
+
+
+@pytest.mark.slow
+def test_train_synthetic_trains_evaluates_and_prints_tables(synthetic_run):
+    _, run_dir, log = synthetic_run
+    evaluation = read_metrics(run_dir / "metrics.json")
+    baseline = evaluation.baselines["mean_trajectory"]
+    assert "NoAvg" in log and f"| {MODEL_ROW} |" in log and f"| {baseline} |" in log  # the printed tables
+    assert (run_dir / "checkpoints" / "last.ckpt").is_file() and (run_dir / "tables.md").is_file()
+    ours = evaluation.rows[MODEL_ROW]
+    assert ours["noavg/n"] == 1 and ours["noavg/l2_avg"] >= 0  # one val batch of one sample
+
+
+@pytest.mark.slow
+def test_eval_last_checkpoint_reproduces_the_train_time_metrics(synthetic_run, tmp_path):
+    logs, run_dir, _ = synthetic_run
+    out = tmp_path / "eval"
+    args = ["eval.py", "experiment=synthetic", "ckpt_path=last", *TINY_EVAL, *ONE_STEP[:3], "baseline=[]"]
+    ok(run_script([*args, f"paths.log_dir={logs}", f"hydra.run.dir={out}"], REPO))
+    ours = read_metrics(out / "metrics.json").rows[MODEL_ROW]
+    trained = read_metrics(run_dir / "metrics.json").rows[MODEL_ROW]
+    for key in ("noavg/l2_avg", "noavg/col_avg", "temavg/l2_avg"):  # same checkpoint, same samples
+        assert ours[key] == pytest.approx(trained[key], rel=1e-5, abs=1e-6), key
+    assert "NoAvg" in (out / "tables.md").read_text() and (out / "objectness_pr_roc.png").is_file()
+
+
+@pytest.mark.slow
+def test_make_tables_collects_a_multirun(synthetic_run, tmp_path):
+    """A sweep dir whose job 0 is the toy run as row 6 of the losses table (`+rows/losses=all`); the
+    real two-job sweep is tests/test_ablations.py::test_tiny_losses_sweep_end_to_end."""
+    _, run_dir, _ = synthetic_run
+    sweep = tmp_path / "multirun"
+    job = sweep / "0"
+    (job / ".hydra").mkdir(parents=True)
+    for name in ("metrics.json", "config_resolved.yaml"):
+        shutil.copy(run_dir / name, job / name)
+    (job / ".hydra" / "overrides.yaml").write_text(
+        yaml.safe_dump(["+rows/losses=all", "experiment=synthetic"])
+    )
+    log = ok(run_script(["scripts/make_tables.py", str(sweep), "--fps-iters", "1"], REPO))
+    md = (sweep / "tables.md").read_text()
+    row6 = next(ln for ln in md.splitlines() if ln.startswith("| 6 "))
+    l2 = read_metrics(job / "metrics.json").rows[MODEL_ROW]["noavg/l2_avg"]
+    assert f"{l2:.2f}" in row6 and "failed" not in row6 and "missing" not in row6
+    assert sum(ln.startswith(("| 1 ", "| 2 ")) and "missing" in ln for ln in md.splitlines()) == 2
+    assert (
+        sweep / "tables.tex"
+    ).is_file() and "Ablation on the loss functions (Tab. 3)" in log  # printed too
+
+
+@pytest.mark.slow
+def test_train_uad_base_ddp_on_the_nuscenes_fixture(nuscenes_root, tmp_path):
+    """The paper's model on nuScenes under `trainer=ddp`: 2 CPU ranks instead of 8 GPUs, toy sizes,
+    random init (no weight file), GT 2D boxes for ROIs (the GroundingDINO cache needs a full split)."""
+    out = tmp_path / "run"
+    args = ["train.py", "experiment=uad_base", "trainer=ddp", "trainer.devices=2", "trainer.accelerator=cpu"]
+    toy = [*TOY_MODEL, "model.backbone.pretrained=none", "model.encoder.layers=1", "detector=gt2d"]
+    trainer = [
+        "trainer.max_epochs=1",
+        "trainer.enable_progress_bar=false",
+        "callbacks.rich_progress_bar=null",
+    ]
+    cli = [*args, f"data.dataset.root={nuscenes_root}", *NUSCENES, *toy, *trainer, *ONE_STEP]
+    log = ok(run_script([*cli, f"paths.log_dir={tmp_path / 'logs'}", f"hydra.run.dir={out}"], REPO))
+    assert "Starting with 2 processes" in log and f"| {MODEL_ROW} |" in log
+    ours = read_metrics(out / "metrics.json").rows[MODEL_ROW]
+    assert ours["noavg/n"] == 2  # one val batch of one sample on each of the 2 ranks
+    saved = yaml.safe_load((out / "config_resolved.yaml").read_text())
+    assert saved["data"]["dataset"]["root"] == str(nuscenes_root) and saved["trainer"]["strategy"] == "ddp"
+
+
+@pytest.mark.slow
+def test_pseudo_labels_grounding_dino_on_the_nuscenes_fixture(nuscenes_root, tiny_gdino, tmp_path):
+    cache = tmp_path / "cache"
+    args = [
+        "scripts/pseudo_labels.py",
+        "data=nuscenes",
+        "detector=grounding_dino",
+        f"data.dataset.root={nuscenes_root}",
+    ]
+    toy = ["data.dataset.version=v1.0-mini", f"detector.model={tiny_gdino}", "detector.device=cpu", "limit=2"]
+    # the cache stores normalised boxes, so the detector may see the fixture's native 90x160
+    toy += ["detector.min_score=0.0", "model.image_size=[90,160]", f"cache_dir={cache}"]
+    log = ok(run_script([*args, *toy, f"hydra.run.dir={tmp_path / 'run'}"], REPO))
+    assert "ROIs / image" in log
+    assert len(list((cache / "entries").glob("*.pt"))) == 2 and (cache / "manifest.json").is_file()
+
+
+@pytest.mark.slow
+def test_prepare_nuscenes_writes_the_index(nuscenes_root, tmp_path):
+    out = tmp_path / "index.npz"
+    args = ["--root", str(nuscenes_root), "--version", "v1.0-mini", "--out", str(out), "--quiet"]
+    log = ok(run_script(["scripts/prepare_nuscenes.py", *args], REPO))
+    assert f"wrote {out}" in log and "22 keyframes" in log and out.stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_preview_writes_a_png(tmp_path):
+    out = tmp_path / "preview.png"
+    ok(run_script(["scripts/preview.py", "data=synthetic", f"out={out}"], REPO))
+    with Image.open(out) as png:
+        assert png.width > 400 and png.height > 200  # six camera panels and the BEV panel
+
+
+@pytest.mark.slow
+def test_benchmark_latency_uad_tiny(tmp_path):
+    out = tmp_path / "latency.json"
+    toy = [
+        *TOY_MODEL,
+        "model.backbone.pretrained=none",
+        "model.encoder.layers=1",
+        "iterations=2",
+        "threads=1",
+    ]
+    log = ok(run_script(["scripts/benchmark.py", "mode=latency", "model=uad_tiny", *toy, f"out={out}"], REPO))
+    assert "| Angular Partition |" in log and f"wrote {out}" in log
+    (entry,) = json.loads(out.read_text())["entries"]
+    assert entry["image_size"] == [64, 112] and entry["fps"] > 0
+
+
+@pytest.mark.slow
+def test_data_stats_prints_the_split_statistics():
+    log = ok(run_script(["scripts/data_stats.py", "--split", "val", "--scenes", "1"], REPO))
+    assert "straight" in log.lower() and "speed limited by" in log
+
+
+@pytest.mark.slow
+def test_label_quality_prints_the_table(tmp_path):
+    """Used to fail at once: data=synthetic reads ${model.image_size}, which the config lacked."""
+    log = ok(run_script(["scripts/label_quality.py", "limit=2", f"hydra.run.dir={tmp_path}"], REPO))
+    assert "Label quality, val split, 2 samples, BEV 32x32" in log  # the model's grid (uad_synthetic)
+    assert log.count("| gt2d |") == 2 and log.count("| simulated |") == 6
