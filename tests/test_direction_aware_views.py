@@ -60,3 +60,34 @@ def test_views_start_after_the_warm_up_step():
     assert calls == [] and float(terms["cons"]) == 0.0
     _, terms = model.loss(b, out, step=5)
     assert len(calls) == 3 and float(terms["cons"]) > 0.0
+
+
+def test_original_weight_sets_the_share_of_view_zero():
+    b = batch()
+    plain, weighted, only = make(), make(original_weight=0.5), make(original_weight=1.0)
+    for model in (plain, weighted, only):
+        model.train()
+    torch.manual_seed(1)
+    out = plain(b)
+    per_view = [float(terms["imi"]) for terms in _view_terms(plain, b, out)]
+    _, mean_terms = plain.loss(b, out)
+    _, half_terms = weighted.loss(b, out)
+    _, only_terms = only.loss(b, out)
+    assert float(mean_terms["imi"]) == pytest.approx(sum(per_view) / 4, rel=1e-5)
+    assert float(half_terms["imi"]) == pytest.approx(0.5 * per_view[0] + sum(per_view[1:]) / 6, rel=1e-5)
+    assert float(only_terms["imi"]) == pytest.approx(per_view[0], rel=1e-5)
+    with pytest.raises(ValueError, match="original_weight=1.5"):
+        make(original_weight=1.5)
+
+
+def _view_terms(model, b, out):
+    """The imitation loss of each view alone (original, then 90, 180, 270)."""
+    from uad.model import losses
+    from uad.model.direction_aware import rotate_features
+
+    yield {"imi": losses.imitation_loss(out["traj"], b["gt_traj"], b["gt_traj_mask"])}
+    for r in (90, 180, 270):
+        tgt = view_targets(b, model.sectors, 1.2, r)
+        heading = torch.full((2,), math.radians(r))
+        view = model.head(rotate_features(out["bev"], r), tgt["command"], None, heading)
+        yield {"imi": losses.imitation_loss(view["traj"], tgt["gt_traj"], tgt["gt_traj_mask"])}

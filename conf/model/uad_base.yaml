@@ -49,3 +49,4 @@ augment:
   command: rederive    # rotated view's command: rederive (UniAD rule on the rotated GT) | keep (the original)
   heading_token: false # tell the planner the ego's heading in the view (cos r, sin r), 0 at inference
   start_step: 0        # training step from which the rotated views are added
+  original_weight: null # share of the original view in each supervised term (null: plain mean over views)

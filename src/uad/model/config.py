@@ -117,12 +117,17 @@ class AugmentConfig:
     # of (cos r, sin r) added to the ego queries; False: it must infer the view from the BEV features
     heading_token: bool = False
     start_step: int = 0  # training step from which the rotated views are added (a warm-up without them)
+    # share of the original view in each supervised term; the rotated views split the rest equally.
+    # null: a plain mean over all views (the original gets 1 / (1 + len(rotations)))
+    original_weight: float | None = None
 
     def __post_init__(self):
         if self.command not in VIEW_COMMANDS:
             raise ValueError(f"model.augment.command={self.command!r} must be one of {VIEW_COMMANDS}")
         if self.start_step < 0:
             raise ValueError(f"model.augment.start_step={self.start_step} must be >= 0")
+        if self.original_weight is not None and not 0 < self.original_weight <= 1:
+            raise ValueError(f"model.augment.original_weight={self.original_weight} must be in (0, 1] or null")
         turns = []
         for r in self.rotations:
             try:

@@ -182,9 +182,22 @@ class UAD(nn.Module):
                 losses.consistency_loss({r: o["traj"] for r, o, _ in views[1:]}, outputs["traj"])
             )
         zero = outputs["traj"].new_zeros(())
-        terms = {k: torch.stack(v).mean() if v else zero for k, v in parts.items()}
+        weights = self._view_weights(len(views))
+        terms = {k: zero for k in TERMS}
+        for k, v in parts.items():
+            if k == "cons" and v:
+                terms[k] = v[0]
+            elif v:
+                terms[k] = (torch.stack(v) * weights.to(v[0])).sum()
         total = sum(getattr(w, k) * terms[k] for k in TERMS)
         return total, {k: v.detach() for k, v in terms.items()}
+
+    def _view_weights(self, views: int) -> torch.Tensor:
+        """[views] weights of the original view and the rotated ones in each supervised term."""
+        share = self.config.augment.original_weight
+        if share is None or views == 1:
+            return torch.full((views,), 1.0 / views)
+        return torch.tensor([share] + [(1.0 - share) / (views - 1)] * (views - 1))
 
 
 def _flatten(d: dict, prefix: str = "model") -> dict:
