@@ -29,6 +29,7 @@ name, or when the table names a test that does not exist.
 from __future__ import annotations
 
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -97,14 +98,17 @@ def test_every_readme_command_has_a_test():
                 assert callable(globals().get(name)), f"{command}: {name} is not a test of this module"
 
 
+def make_dry_run(*args: str) -> str:
+    """What `make -n <args>` would run (nothing runs); free of a calling make's MAKEFLAGS (CI's make test)."""
+    env = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL")}
+    return ok(subprocess.run(["make", "-n", *args], cwd=REPO, env=env, capture_output=True, text=True))
+
+
 def test_make_targets_run_the_documented_commands():
     """`make train` runs `train.py experiment=synthetic` (the toy run below), `make test` runs pytest."""
-    train = ok(
-        subprocess.run(["make", "-n", "train", "ARGS=seed=7"], cwd=REPO, capture_output=True, text=True)
-    )
-    assert ".venv/bin/python train.py experiment=synthetic seed=7" in train
-    test = ok(subprocess.run(["make", "-n", "test", "ARGS=-q"], cwd=REPO, capture_output=True, text=True))
-    assert ".venv/bin/python -m pytest -q" in test and "make test" in (REPO / ".ci" / "run").read_text()
+    assert ".venv/bin/python train.py experiment=synthetic seed=7" in make_dry_run("train", "ARGS=seed=7")
+    assert ".venv/bin/python -m pytest -q" in make_dry_run("test", "ARGS=-q")
+    assert "make test" in (REPO / ".ci" / "run").read_text()  # what CI runs
 
 
 @pytest.fixture(scope="module")
