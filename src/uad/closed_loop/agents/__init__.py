@@ -1,0 +1,66 @@
+"""Closed-loop agents: one interface (`Agent`: the batch in, a plan out), four kinds.
+
+`expert` (privileged, plans from the world), every non-visual baseline of `uad.baselines` by name
+(fitted on the train split's planning inputs), and `uad` (a checkpoint). `build_agents` turns the
+config's agent list into agents; `all` is the expert, every baseline and, when a checkpoint is
+given, UAD.
+"""
+
+from __future__ import annotations
+
+from uad.closed_loop.agents.base import Agent
+from uad.closed_loop.agents.baseline import BaselineAgent
+from uad.closed_loop.agents.expert import ExpertAgent
+from uad.closed_loop.agents.uad import UADAgent
+
+
+def agent_names(value, has_checkpoint: bool) -> list[str]:
+    """The config's `agent` (a name, a list of names or "all") as a list of names."""
+    from uad.baselines import BASELINES
+
+    names = [value] if isinstance(value, str) else list(value)
+    if names == ["all"]:
+        names = ["expert", *BASELINES] + (["uad"] if has_checkpoint else [])
+    known = ["expert", "uad", *BASELINES]
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise ValueError(f"closed loop: unknown agent(s) {unknown}; choose from {known} or 'all'")
+    if "uad" in names and not has_checkpoint:
+        raise ValueError("closed loop: agent 'uad' needs ckpt_path=<run dir or checkpoint>")
+    return names
+
+
+def fit_inputs(split: str = "train", num_scenes: int | None = None) -> dict:
+    """Whole-split planning inputs of the synthetic town (simulation only, no pixels)."""
+    from uad.data.synthetic import SyntheticTownDataset
+
+    kwargs = {"num_scenes": {split: int(num_scenes)}} if num_scenes else {}
+    return SyntheticTownDataset(split=split, **kwargs).planning_inputs()
+
+
+def build_agents(
+    names: list[str], ckpt_path: str | None = None, seed: int = 0, fit=None, queue_length: int = 2
+):
+    """Agents in the given order; `fit` (a dict of planning inputs, or a function returning one) is
+    only evaluated when a baseline is asked for."""
+    from uad.baselines import BASELINES, fit_baselines
+
+    wanted = [n for n in names if n in BASELINES]
+    fitted = {}
+    if wanted:
+        inputs = fit() if callable(fit) else fit
+        if inputs is None:
+            inputs = fit_inputs()
+        fitted = fit_baselines(inputs, wanted, seed)
+    agents = []
+    for name in names:
+        if name == "expert":
+            agents.append(ExpertAgent())
+        elif name == "uad":
+            agents.append(UADAgent(ckpt_path, queue_length))
+        else:
+            agents.append(BaselineAgent(fitted[name]))
+    return agents
+
+
+__all__ = ["Agent", "BaselineAgent", "ExpertAgent", "UADAgent", "agent_names", "build_agents", "fit_inputs"]

@@ -1,0 +1,61 @@
+"""A UAD checkpoint as a closed-loop agent: loaded as eval.py loads it, queue as in training.
+
+The checkpoint stores its model config (`hyper_parameters.model`), so the architecture, the image
+size and whether it reads ego status come from the checkpoint, not from the command line. The queue
+length is the data config of the run that trained it (`config_resolved.yaml` next to its
+checkpoints folder) when that file exists, else `queue_length`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+from omegaconf import OmegaConf
+
+from uad.checkpoint import load_checkpoint, run_dir_of
+from uad.closed_loop.agents.base import Agent
+from uad.data.batch import MODEL_INPUT_KEYS, model_inputs
+
+
+def training_queue_length(ckpt_path: str, default: int) -> int:
+    config = run_dir_of(ckpt_path) / "config_resolved.yaml"
+    if not config.is_file():
+        return int(default)
+    value = OmegaConf.select(OmegaConf.load(config), "data.dataset.queue_length")
+    return int(default if value is None else value)
+
+
+class UADAgent(Agent):
+    name, title, reads = "uad", "UAD (ours)", MODEL_INPUT_KEYS
+
+    def __init__(self, ckpt_path: str, queue_length: int = 2, title: str | None = None):
+        from uad.model import UAD
+
+        checkpoint = load_checkpoint(ckpt_path)
+        try:
+            model_cfg = checkpoint["hyper_parameters"]["model"]
+        except KeyError as err:
+            raise KeyError(
+                f"checkpoint {ckpt_path} has no hyper_parameters.model (not a uad checkpoint?)"
+            ) from err
+        self.model = UAD.from_dict(model_cfg).eval()
+        state = {k[len("model.") :]: v for k, v in checkpoint["state_dict"].items() if k.startswith("model.")}
+        if not state:
+            raise KeyError(f"checkpoint {ckpt_path}: state_dict has no 'model.*' weights")
+        self.model.load_state_dict(state)
+        size = self.model.config.image_size
+        if size is None:
+            raise ValueError(
+                f"checkpoint {ckpt_path}: model.image_size is null; closed loop needs the camera size"
+            )
+        self.image_size = (int(size[0]), int(size[1]))
+        self.queue_length = training_queue_length(ckpt_path, queue_length)
+        self.ckpt_path = str(Path(ckpt_path))
+        self.title = title or self.title
+
+    def plan(self, batch: dict) -> np.ndarray:
+        with torch.no_grad():
+            out = self.model(model_inputs(batch))
+        return out["traj"][0].double().numpy()

@@ -1,0 +1,65 @@
+"""`python scripts/closed_loop.py ...` and the `closed_loop=true` hook of train.py, over a composed config.
+
+`run_closed_loop(cfg)` reads the config of `conf/closed_loop.yaml`: which agents (`agent`), which route
+set (`routes`, a key of `route_sets`), the simulation (`sim`: controller, vehicle, score, ...), the
+checkpoint for the UAD agent, the seed (the learned baselines' fit and torch) and whether to write
+animations; it prints and writes the table (summary.md / summary.json) and per-route JSON / GIF under
+`<output_dir>/closed_loop/`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import torch
+from omegaconf import DictConfig, OmegaConf
+
+from uad.checkpoint import resolve_ckpt_path
+from uad.closed_loop.agents import agent_names, build_agents, fit_inputs
+from uad.closed_loop.evaluate import evaluate_agents
+from uad.closed_loop.report import benchmark_line, write_summary
+from uad.closed_loop.routes import RouteSetConfig, build_route_set
+from uad.closed_loop.runner import ClosedLoopConfig
+
+
+def route_set(cfg: DictConfig) -> list:
+    sets = OmegaConf.to_container(cfg.route_sets, resolve=True)
+    if cfg.routes not in sets:
+        raise ValueError(f"closed loop: routes={cfg.routes!r} is not one of route_sets {sorted(sets)}")
+    return build_route_set(RouteSetConfig(**sets[cfg.routes]))
+
+
+def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None, log=print) -> dict:
+    """Run the configured agents on the configured routes; returns {agent: summary}."""
+    torch.manual_seed(int(cfg.seed))
+    ckpt = ckpt_path or resolve_ckpt_path(
+        cfg.ckpt_path, cfg.paths.log_dir, "train", cfg.get("train_run", "**")
+    )
+    names = agent_names(
+        OmegaConf.to_container(cfg.agent) if OmegaConf.is_list(cfg.agent) else cfg.agent, ckpt is not None
+    )
+    fit = cfg.baselines_fit
+
+    def fitted():
+        log(f"fitting the non-visual baselines on the {fit.split} split's planning inputs ...")
+        return fit_inputs(fit.split, fit.get("num_scenes"))
+
+    agents = build_agents(names, ckpt, int(cfg.seed), fitted, int(cfg.queue_length))
+    routes = route_set(cfg)
+    sim = ClosedLoopConfig.from_dict(OmegaConf.to_container(cfg.sim, resolve=True))
+    out = Path(out_dir or cfg.paths.output_dir) / "closed_loop"
+    log(f"{len(routes)} routes ({cfg.routes}): " + ", ".join(f"{r.name} {'/'.join(r.turns)}" for r in routes))
+    summaries, results = evaluate_agents(
+        agents, routes, sim, out, bool(cfg.animate), OmegaConf.to_container(cfg.animation, resolve=True), log
+    )
+    titles = {a.name: a.title for a in agents}
+    header = (
+        f"## Closed loop, route set `{cfg.routes}` ({len(routes)} routes"
+        + (f", checkpoint {ckpt}" if ckpt else "")
+        + ")"
+    )
+    markdown = write_summary(out, summaries, results, titles, header)
+    log("\n" + markdown)
+    for name, s in summaries.items():
+        log(f"benchmark {name}: {benchmark_line(s)}")
+    return summaries

@@ -1,0 +1,151 @@
+"""One closed-loop route: the world at 10 Hz, the agent at 2 Hz, one controller, one bicycle model.
+
+Per route: build the town (`TownWorld`), run the warm-up with the town's expert driving (recording the
+history frames the agent's queue needs), hand the car to the agent, then loop: every `plan_every`
+steps sense and plan (the plan is kept in world coordinates), every step re-express the plan in the
+current frame, run the controller, step the other actors around the ego, move the ego with the
+bicycle model and check the criteria, until the route ends. Everything is seeded by the route, so a
+run is a pure function of (agent, route set, config); wall time is split into render, model and
+simulation for the benchmark line.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+
+from uad.closed_loop.command import END_MARGIN, LOOKAHEAD, route_command
+from uad.closed_loop.controller import ControllerConfig, TrajectoryController
+from uad.closed_loop.monitor import RouteMonitor, ScoreConfig
+from uad.closed_loop.observation import Observer, ego_status
+from uad.closed_loop.routes import RouteSpec
+from uad.closed_loop.score import RouteResult
+from uad.closed_loop.situations import departs
+from uad.closed_loop.vehicle import BicycleModel, VehicleConfig
+from uad.closed_loop.world import TownWorld
+from uad.data.synthetic.simulation import DT, WARMUP
+from uad.data.synthetic.targets import to_frame
+
+
+@dataclass
+class ClosedLoopConfig:
+    plan_every: int = 5  # simulation steps (10 Hz) per planning tick: UAD plans at 2 Hz
+    yield_time: float = 2.0  # s: pedestrians wait at the kerb for an ego closer than this
+    render_range: float = 100.0  # m: actors drawn by the cameras (as the data)
+    command_lookahead: float = LOOKAHEAD  # m (uad.closed_loop.command)
+    command_end_margin: float = END_MARGIN  # m
+    vehicle: VehicleConfig = field(default_factory=VehicleConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    score: ScoreConfig = field(default_factory=ScoreConfig)
+
+    @classmethod
+    def from_dict(cls, d: dict | None) -> ClosedLoopConfig:
+        d = dict(d or {})
+        nested = {"vehicle": VehicleConfig, "controller": ControllerConfig, "score": ScoreConfig}
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(d) - known)
+        if unknown:
+            raise ValueError(f"closed loop config: unknown key(s) {unknown}; known: {sorted(known)}")
+        for key, sub in nested.items():
+            if key in d:
+                names = {f.name for f in fields(sub)}
+                bad = sorted(set(d[key]) - names)
+                if bad:
+                    raise ValueError(
+                        f"closed loop config: unknown key(s) {key}.{bad}; known: {sorted(names)}"
+                    )
+                d[key] = sub(**d[key])
+        return cls(**d)
+
+
+def to_world(points: np.ndarray, pose: tuple) -> np.ndarray:
+    """Planning-frame points [..., 2] of `pose` -> world (inverse of `targets.to_frame`)."""
+    a = pose[2] - math.pi / 2
+    p = np.asarray(points, dtype=np.float64)
+    return np.stack(
+        [
+            pose[0] + math.cos(a) * p[..., 0] - math.sin(a) * p[..., 1],
+            pose[1] + math.sin(a) * p[..., 0] + math.cos(a) * p[..., 1],
+        ],
+        -1,
+    )
+
+
+def check_plan(plan, agent) -> np.ndarray:
+    plan = np.asarray(plan, dtype=np.float64)
+    if plan.ndim != 2 or plan.shape[1] != 2 or len(plan) < 1:
+        raise ValueError(f"agent {agent.name!r} returned a plan of shape {plan.shape}, expected [T, 2]")
+    if not np.isfinite(plan).all():
+        raise ValueError(f"agent {agent.name!r} returned a non-finite plan: {plan.tolist()}")
+    return plan
+
+
+def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, recorder=None) -> RouteResult:
+    cfg = config or ClosedLoopConfig()
+    timing = {"render": 0.0, "model": 0.0, "simulation": 0.0, "animation": 0.0, "ticks": 0}
+    statuses, plans = [], []  # per tick, for the departure share (uad.closed_loop.situations)
+    start = time.perf_counter()
+    world = TownWorld(spec.seed, spec.index, spec.variation, cfg.yield_time)
+    observer = Observer(agent.image_size, agent.queue_length, agent.reads_images, cfg.render_range)
+    warm = int(round(WARMUP / DT))
+    history = {warm - k * cfg.plan_every for k in range(1, agent.queue_length)}  # steps at -0.5 s, -1 s, ...
+    for i in range(warm):
+        if i in history:
+            t = time.perf_counter()
+            observer.record(world)
+            timing["render"] -= t - time.perf_counter()
+        world.step_as_expert()
+    model = BicycleModel(cfg.vehicle)
+    state = model.state_at_origin(*world.ego_pose, world.ego_speed)
+    controller = TrajectoryController(cfg.controller, cfg.vehicle)
+    agent.reset(world if agent.privileged else None)
+    monitor = RouteMonitor(world, spec.length, cfg.score)
+    step, end = 0, None
+    timing["simulation"] += time.perf_counter() - start - timing["render"]
+    while end is None:
+        now = step * DT
+        if step % cfg.plan_every == 0:
+            t0 = time.perf_counter()
+            observer.record(world)
+            t1 = time.perf_counter()
+            command = route_command(
+                world.route.turns, world.tracker.s, cfg.command_lookahead, cfg.command_end_margin
+            )
+            status = ego_status(world.ego_speed, world.ego_accel, world.ego_yaw_rate)
+            batch = observer.batch(status, command)
+            plan = check_plan(agent.plan(batch), agent)
+            statuses.append(status)
+            plans.append(plan)
+            t2 = time.perf_counter()
+            plan_world, origin, plan_time = to_world(plan, world.ego_pose), world.ego_pose, now
+            if recorder is not None:
+                recorder.frame(world, plan_world, monitor, command, now)
+            timing["render"] += t1 - t0
+            timing["model"] += t2 - t1
+            timing["animation"] += time.perf_counter() - t2
+            timing["ticks"] += 1
+        t3 = time.perf_counter()
+        pose = world.ego_pose
+        control = controller.step(
+            to_frame(plan_world, pose),
+            world.ego_speed,
+            DT,
+            now - plan_time,
+            to_frame(np.array(origin[:2]), pose),
+        )
+        world.step()
+        state = model.step(state, control, DT)
+        world.set_ego(model.origin_pose(state), state.speed)
+        end = monitor.update(world, now + DT)
+        step += 1
+        timing["simulation"] += time.perf_counter() - t3
+    timing["total"] = time.perf_counter() - start
+    if recorder is not None:
+        recorder.frame(world, plan_world, monitor, command, step * DT)
+    result = monitor.result(spec.name, agent.name, timing)
+    if len({len(p) for p in plans}) == 1:
+        result.departure_share = float(departs(np.stack(statuses), np.stack(plans)).mean())
+    return result

@@ -1,0 +1,188 @@
+"""The town as a stepping simulator whose ego is driven from outside (DESIGN.md §11).
+
+`TownWorld(seed, index)` builds the world of open-loop scene (seed, index): the same random stream
+draws the network, the expert's route, the actors and the buildings (`simulate_scene` is not
+touched; its pieces are reused). It then steps at 10 Hz like `simulate_scene`, except that:
+
+- the ego is not a mover following its route: its pose and speed come from outside (the bicycle
+  model). It stays the last row of the IDM `Movers`, with the arc length of its actual position on
+  the route and its actual speed, so background vehicles treat it as they treat the expert in the
+  data: as a leader to follow and, in a crossing conflict, as the one that yields;
+- pedestrians wait at the kerb for an approaching ego (`ReactiveWalkers`);
+- nothing blocks a lane for good (`passable`): lane-blocking parked vehicles are left out (their
+  rows keep NaN positions, so nothing draws or hits them) and background vehicles pass road works.
+
+Before the agent takes over, `WARMUP` seconds run with the ego as the town's expert (its IDM mover on
+the route), as in the data, so traffic has settled and the agent has real history frames.
+`variation` > 0 redraws the actors (not the roads, route or buildings) from the stream
+[seed, index, variation]: the same route with other traffic. `reactive=False` drops the last two
+differences: with the ego left to `step_as_expert` the world then replays `simulate_scene` exactly
+(a test pins it), which is how the reuse of the town's pieces is checked.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from uad.classes import CLASS_TO_GROUP, CLASSES
+from uad.closed_loop.passable import SQUEEZE_WIDTH, blocks_a_lane
+from uad.closed_loop.tracker import RouteTracker
+from uad.closed_loop.walkers import ReactiveWalkers
+from uad.data.synthetic.buildings import generate_buildings
+from uad.data.synthetic.expert import EGO_CENTER_AHEAD, EGO_LENGTH, EGO_WIDTH, plan_ego
+from uad.data.synthetic.map import map_raster
+from uad.data.synthetic.polyline import pad_paths
+from uad.data.synthetic.roads import generate_network
+from uad.data.synthetic.simulation import DT, GROUP_REASON, WARMUP
+from uad.data.synthetic.spawn import spawn
+from uad.data.synthetic.traffic import Movers, Objects, step_movers
+
+
+class TownWorld:
+    def __init__(
+        self, seed: int, index: int, variation: int = 0, yield_time: float = 2.0, reactive: bool = True
+    ):
+        rng = np.random.default_rng([int(seed), int(index)])
+        self.network = generate_network(rng)
+        ego = plan_ego(self.network, rng)
+        spawned = spawn(self.network, rng, ego.route, ego.v_init, ego.v0)
+        self.buildings, self.building_colours = generate_buildings(self.network, rng)
+        if variation:
+            other = np.random.default_rng([int(seed), int(index), int(variation)])
+            spawned = spawn(self.network, other, ego.route, ego.v_init, ego.v0)
+        self.name = f"town-{seed}-{index:04d}" + (f"-v{variation}" if variation else "")
+        self.route = ego.route
+        self.raster = map_raster(self.network)
+        self.labels, self.sizes, self.colours = spawned.actors.arrays()
+        self.names = [CLASSES[int(c)] for c in self.labels]
+        vehicles = spawned.vehicles
+        self.v_ids = np.array([v[0] for v in vehicles], dtype=np.int64)
+        self.movers = Movers(
+            *pad_paths([v[1] for v in vehicles] + [ego.route.path]),
+            ego.route.path.step,
+            front=np.append(self.sizes[self.v_ids, 0] / 2, EGO_CENTER_AHEAD + EGO_LENGTH / 2),
+            width=np.append(
+                np.minimum(self.sizes[self.v_ids, 1], SQUEEZE_WIDTH if reactive else np.inf), EGO_WIDTH
+            ),
+            v0=np.array([v[4] for v in vehicles] + [ego.v0]),
+            s=np.array([v[2] for v in vehicles] + [0.0]),
+            v=np.array([v[3] for v in vehicles] + [ego.v_init]),
+            stop_s=np.array([v[5] for v in vehicles] + [np.inf]),
+            stop_time=np.array([v[6] for v in vehicles] + [0.0]),
+        )
+        self.w_ids = np.array([w[0] for w in spawned.walkers], dtype=np.int64)
+        self.walkers = ReactiveWalkers([w[1] for w in spawned.walkers], -WARMUP, yield_time, reactive)
+        paths = [(v[1], self.movers.width[i]) for i, v in enumerate(vehicles)] + [(ego.route.path, EGO_WIDTH)]
+        statics = [s for s in spawned.statics if not (reactive and self._lane_blocker(s, paths))]
+        self.absent = sorted({s[0] for s in spawned.statics} - {s[0] for s in statics})
+        self.s_ids = np.array([s[0] for s in statics], dtype=np.int64)
+        self.static_xy = np.array([s[1:3] for s in statics]).reshape(-1, 2)
+        self.static_yaw = np.array([s[3] for s in statics])
+        self._objects_layout(spawned.actors.names)
+        self.time = -WARMUP
+        self.tracker = RouteTracker(ego.route)
+        xy, yaw = self.movers.pose()
+        self.ego_pose = (float(xy[-1, 0]), float(xy[-1, 1]), float(yaw[-1]))  # LiDAR origin, world
+        self.ego_speed = float(ego.v_init)
+        self.ego_accel = self.ego_yaw_rate = 0.0  # backward differences over the last step (CAN bus)
+        self.tracker.update(self.ego_pose[:2])
+
+    def _lane_blocker(self, static: tuple, paths: list) -> bool:
+        a, x, y, yaw = static
+        if CLASS_TO_GROUP[self.names[a]] != "vehicle":
+            return False
+        return blocks_a_lane((x, y), yaw, self.sizes[a, 0], self.sizes[a, 1], paths)
+
+    def _objects_layout(self, names: list) -> None:
+        """Per-object constants of `traffic.Objects`, rows: vehicles, the ego, walkers, statics."""
+        groups = np.array([GROUP_REASON[CLASS_TO_GROUP[n]] for n in names], dtype=np.int64)
+        v, w, s = self.v_ids, self.w_ids, self.s_ids
+        self._length = np.concatenate([self.sizes[v, 0], [EGO_LENGTH], self.sizes[w, 0], self.sizes[s, 0]])
+        self._width = np.concatenate([self.sizes[v, 1], [EGO_WIDTH], self.sizes[w, 1], self.sizes[s, 1]])
+        self._group = np.concatenate([groups[v], [1], groups[w], groups[s]])
+        self._mover = np.full(len(self._group), -1)
+        self._mover[: len(v) + 1] = np.arange(len(v) + 1)
+        self._static = np.zeros(len(self._group), dtype=bool)
+        self._static[len(v) + 1 + len(w) :] = True
+
+    # ---- state -------------------------------------------------------------------------------
+    def actor_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """World centre [A, 2], yaw [A] and speed [A] of every actor (rows = actor ids; NaN = absent)."""
+        n = len(self.labels)
+        xy, yaw, speed = np.zeros((n, 2)), np.zeros(n), np.zeros(n)
+        m_xy, m_yaw = self.movers.pose()
+        xy[self.v_ids], yaw[self.v_ids], speed[self.v_ids] = m_xy[:-1], m_yaw[:-1], self.movers.v[:-1]
+        xy[self.w_ids], yaw[self.w_ids], speed[self.w_ids] = self.walkers.state()
+        xy[self.s_ids], yaw[self.s_ids] = self.static_xy, self.static_yaw
+        xy[self.absent] = np.nan
+        return xy, yaw, speed
+
+    def ego_box(self, pose=None) -> np.ndarray:
+        """The ego body [5] (centre x, y, length, width, yaw) in the world."""
+        x, y, yaw = self.ego_pose if pose is None else pose
+        c = (x + EGO_CENTER_AHEAD * math.cos(yaw), y + EGO_CENTER_AHEAD * math.sin(yaw))
+        return np.array([c[0], c[1], EGO_LENGTH, EGO_WIDTH, yaw])
+
+    # ---- stepping ----------------------------------------------------------------------------
+    def step(self) -> None:
+        """Advance the other actors by DT around the ego's current pose (the caller then moves it)."""
+        self._step(self.movers, self.walkers, self.ego_pose, self.ego_speed)
+        self.time += DT
+
+    def step_as_expert(self) -> None:
+        """Warm-up: the ego is the town's expert (its IDM mover on the route), as in the open-loop data."""
+        self._step(self.movers, self.walkers, None, None)
+        xy, yaw = self.movers.pose()
+        self.set_ego((xy[-1, 0], xy[-1, 1], yaw[-1]), self.movers.v[-1])
+        self.time += DT
+
+    def set_ego(self, pose: tuple, speed: float) -> None:
+        """Place the ego (LiDAR origin, world) after a step; accel and yaw rate by backward differences."""
+        pose = tuple(float(v) for v in pose)
+        dyaw = math.remainder(pose[2] - self.ego_pose[2], 2 * math.pi)
+        self.ego_accel, self.ego_yaw_rate = (float(speed) - self.ego_speed) / DT, dyaw / DT
+        self.ego_pose, self.ego_speed = pose, float(speed)
+        self.tracker.update(self.ego_pose[:2])
+
+    def _step(self, movers: Movers, walkers: ReactiveWalkers, ego_pose, ego_speed) -> None:
+        """One IDM + walker step; ego_pose None = the ego row is an IDM mover (expert, rollouts)."""
+        if ego_pose is not None:  # the ego row follows the actual ego: its arc length and speed
+            movers.s[-1], movers.v[-1] = self.tracker.s, ego_speed
+        xy, yaw = movers.pose()
+        centre = xy.copy()
+        if ego_pose is not None:
+            centre[-1], yaw = self.ego_box(ego_pose)[:2], np.append(yaw[:-1], ego_pose[2])
+        else:
+            centre[-1] += EGO_CENTER_AHEAD * np.array([math.cos(yaw[-1]), math.sin(yaw[-1])])
+            ego_pose, ego_speed = (float(xy[-1, 0]), float(xy[-1, 1]), float(yaw[-1])), float(movers.v[-1])
+        w_xy, w_yaw, w_speed = walkers.state()
+        objects = Objects(
+            xy=np.concatenate([centre, w_xy, self.static_xy]),
+            yaw=np.concatenate([yaw, w_yaw, self.static_yaw]),
+            length=self._length,
+            width=self._width,
+            speed=np.concatenate([movers.v, w_speed, np.zeros(len(self.s_ids))]),
+            group=self._group,
+            mover=self._mover,
+            static=self._static,
+        )
+        step_movers(movers, objects, DT)
+        walkers.advance(DT, ego_pose, ego_speed)
+
+    def expert_rollout(self, steps: int, every: int) -> np.ndarray:
+        """The town expert's future from now (privileged): a copy of the world runs `steps` steps with
+        the ego as the IDM mover on its route from its current arc length and speed; returns the ego's
+        world positions [steps // every, 2] every `every` steps."""
+        m = self.movers
+        movers = replace(m, s=m.s.copy(), v=m.v.copy(), stop_s=m.stop_s.copy(), stop_time=m.stop_time.copy())
+        walkers = self.walkers.copy()
+        movers.s[-1], movers.v[-1] = self.tracker.s, self.ego_speed
+        out = []
+        for i in range(1, steps + 1):
+            self._step(movers, walkers, None, None)
+            if i % every == 0:
+                out.append(movers.pose()[0][-1].copy())
+        return np.array(out)
