@@ -222,3 +222,15 @@ def test_nuscenes_planning_inputs_match_the_samples(nuscenes_root):
         sample = ds[i]
         for key in KEYS:
             assert torch.equal(inputs[key][i], sample[key]), (i, key)
+
+
+@pytest.mark.slow
+def test_town_rows_scores_baselines_without_rendering():
+    from uad.baselines.score import town_rows
+
+    names = ["mean_trajectory", "constant_velocity"]
+    rows = town_rows(names=names, protocols=("uniad",), num_scenes={"train": 1, "val": 1})
+    assert list(rows) == ["Mean trajectory", "Constant velocity"]
+    for row in rows.values():
+        assert row["noavg/n"] == 40 and row["braking/noavg/n"] + row["not_braking/noavg/n"] == 40
+        assert row["noavg/l2_avg"] > 0 and "temavg/l2_avg" not in row
