@@ -134,7 +134,7 @@ def test_make_tables_marks_failed_and_missing_rows(tmp_path):
     mt = _make_tables()
     _job(tmp_path, 0, "+rows/losses=imi", _report(_metrics(3.25, 0.5), _metrics(9.0, 2.0)))
     _job(tmp_path, 1, "+rows/losses=all", None, "RuntimeError: loss is nan at step 7")
-    path = mt.main([str(tmp_path), "--baseline"])
+    path = mt.main([str(tmp_path)])
     md = path.read_text()
     lines = {
         ln.split("|")[1].strip(): ln for ln in md.splitlines() if ln.startswith("| ") and "---" not in ln
@@ -177,6 +177,10 @@ def test_make_tables_main_and_command_layouts(tmp_path):
     rows = [ln for ln in md.splitlines() if ln.startswith(("| UAD (Ours)", "| UAD‡⋄"))]
     assert rows[0].rstrip().endswith("| Ego-motion MLP | 2.00 | 0.50 | - |")
     assert rows[1].rstrip().endswith("| Ego-state MLP | 0.50 | 1.75 | - |")
+    # every baseline row of a finished job follows each block, unless --no-baseline
+    assert sum(ln.startswith("| Ego-motion MLP |") for ln in md.splitlines()) == 3
+    md = mt.main([str(tmp_path / "main2"), "--fps", "none", "--no-baseline"]).read_text()
+    assert not any(ln.startswith("| Ego-motion MLP |") for ln in md.splitlines())
     _job(tmp_path / "scenes", 0, "+rows/scenes=uad", {MODEL_ROW: _metrics(0.9, 0.2)})
     md = mt.main([str(tmp_path / "scenes")]).read_text()
     assert "go straight (10 samples)" in md and "| UAD* (Ours) | missing |" in md

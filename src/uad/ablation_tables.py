@@ -14,8 +14,8 @@ that run's own non-camera inputs (`uad.baselines.same_input_baseline`, scored in
 pass; rows of one table may differ in inputs, e.g. Tab. 1's ego-status row). In the protocol and
 main layouts these are three trailing columns (its name, L2 Avg, Col. Avg, in the block's protocol);
 in the per-command layout (Tab. 7) one extra row after each row. A job whose metrics.json predates
-the baselines package shows "-". `baseline=True` (`--baseline`) also appends every baseline row of
-the first finished job (they do not depend on the row's model).
+the baselines package shows "-". Every baseline row of the first finished job (they do not depend on
+the row's model) follows the table's rows, in every block; `--no-baseline` leaves them out.
 """
 
 from __future__ import annotations
@@ -169,7 +169,7 @@ def render(table: Table, jobs: dict[str, Job], fps: dict[str, str], baseline: bo
     """(Markdown, LaTeX) of the table in the paper's layout; `baseline` appends the baseline rows."""
     extra = baseline_rows(jobs) if baseline else {}
     if table.layout == "main":
-        return main_layout(table, jobs, fps)
+        return main_layout(table, jobs, fps, extra)
     if table.layout == "command":
         counts = sample_counts(jobs)
         rows = {}
@@ -203,8 +203,12 @@ def _diamond(metrics: dict) -> dict:
     return {**metrics, **moved}
 
 
-def main_layout(table: Table, jobs: dict[str, Job], fps: dict[str, str]) -> tuple[str, str]:
-    """Tab. 1: NoAvg block (UAD-Tiny, UAD), TemAvg block (UAD‡), ego-status block (UAD‡⋄)."""
+def main_layout(
+    table: Table, jobs: dict[str, Job], fps: dict[str, str], extra: dict | None = None
+) -> tuple[str, str]:
+    """Tab. 1: NoAvg block (UAD-Tiny, UAD), TemAvg block (UAD‡), ego-status block (UAD‡⋄); each block
+    followed by the `extra` (baseline) rows in its own columns."""
+    extra = extra or {}
     tiny, uad, ego = table.rows
     every = ("noavg/", "temavg/", "bevplanner/")
     m = {r.key: row_metrics(jobs.get(r.key), keep=every) for r in table.rows}
@@ -230,9 +234,11 @@ def main_layout(table: Table, jobs: dict[str, Job], fps: dict[str, str]) -> tupl
         key = "noavg" if protocol == "uniad" else "temavg"
         col = "bevplanner" if diamond else key
         same = [same_input_cells(jobs.get(r.key), f"{key}/l2_avg", f"{col}/col_avg") for r in specs]
-        lead = {table.header[0]: [r.cells[0] for r in specs]}
+        same += [["-"] * 3 for _ in extra]
+        rows.update({name: _diamond(m) if diamond else m for name, m in extra.items()})
+        lead = {table.header[0]: [r.cells[0] for r in specs] + ["" for _ in extra]}
         trail = {h: [cells[i] for cells in same] for i, h in enumerate(SAME_INPUT_HEAD)}
-        trail["FPS"] = [fps.get(r.key, "-") for r in specs]
+        trail["FPS"] = [fps.get(r.key, "-") for r in specs] + ["-" for _ in extra]
         md.append(f"### {title}\n\n" + protocol_table(rows, protocol, lead=lead, trail=trail) + "\n")
         tex.append(latex_table(rows, protocol, caption=f"{table.caption}: {title}", lead=lead, trail=trail))
     return "\n".join(md), "\n".join(tex)
@@ -280,7 +286,12 @@ def main(argv: list[str] | None = None, description: str | None = None) -> Path:
     parser.add_argument("--fps", choices=("measure", "none"), default="measure")
     parser.add_argument("--device", default="auto", help="FPS device: auto | cpu | cuda")
     parser.add_argument("--fps-iters", type=int, default=3)
-    parser.add_argument("--baseline", action="store_true", help="append every non-visual baseline row")
+    parser.add_argument(
+        "--baseline",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="append every non-visual baseline row (default; --no-baseline leaves them out)",
+    )
     args = parser.parse_args(argv)
     table, jobs = find_jobs(args.multirun)
     fps = {}
