@@ -44,6 +44,7 @@ sim:                      # uad.closed_loop.runner.ClosedLoopConfig
   render_range: 100.0     # m: actors the cameras draw (as the data)
   command_lookahead: 10.0 # m: the route's next manoeuvre becomes the command this far ahead (92 % agreement)
   command_end_margin: 0.0 # m: ... until this far before the manoeuvre ends
+  torch_threads: 1        # torch threads while an agent plans (0 = torch's default); see ClosedLoopConfig
   vehicle:                # uad.closed_loop.vehicle.VehicleConfig: kinematic bicycle
     wheelbase: 2.7        # m
     max_steer: 0.7        # rad at the front wheels for steer = +-1

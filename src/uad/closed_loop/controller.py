@@ -69,27 +69,33 @@ def planned_speed(points: np.ndarray, waypoint_dt: float, start: float, horizon:
 
 
 def pursuit_target(points: np.ndarray, rear: np.ndarray, lookahead: float) -> np.ndarray | None:
-    """First point of the polyline (continued straight past its end), beyond the point nearest the
-    origin, at least `lookahead` from the rear axle; None for a degenerate polyline."""
+    """The first point of the polyline (continued straight past its end), after the point nearest the
+    origin, at distance `lookahead` from the rear axle (the nearest point itself when it is further);
+    None for a degenerate polyline. Analytic per segment, so a wild plan costs nothing extra."""
     seg = np.diff(points, axis=0)
     lengths = np.linalg.norm(seg, axis=1)
     keep = lengths > 1e-6
-    if lengths.sum() < 1e-6:
+    if not keep.any():
         return None
-    seg, lengths = seg[keep], lengths[keep]
-    starts = points[:-1][keep]
-    direction = seg[-1] / lengths[-1]
-    # the nearest point to the current origin (0, 0) on the polyline: where the search starts
-    u = np.clip(-(starts * seg).sum(1) / lengths**2, 0.0, 1.0)
-    nearest = np.argmin(np.linalg.norm(starts + u[:, None] * seg, axis=1))
-    dense = [starts[nearest] + u[nearest] * seg[nearest]]
-    for i in range(nearest, len(seg)):
-        n = max(int(math.ceil(lengths[i] / 0.25)), 1)
-        dense.append(starts[i] + seg[i] * (np.arange(1, n + 1) / n)[:, None])
-    dense.append(points[-1] + direction * np.arange(0.25, lookahead + 0.25, 0.25)[:, None])
-    dense = np.concatenate([np.atleast_2d(d) for d in dense])
-    far = np.flatnonzero(np.linalg.norm(dense - rear, axis=1) >= lookahead)
-    return dense[far[0]] if len(far) else dense[-1]
+    starts, seg, lengths = points[:-1][keep], seg[keep], lengths[keep]
+    u = np.clip(-(starts * seg).sum(1) / lengths**2, 0.0, 1.0)  # nearest point to the origin (0, 0)
+    first = int(np.argmin(np.linalg.norm(starts + u[:, None] * seg, axis=1)))
+    a = starts[first] + u[first] * seg[first]
+    if np.linalg.norm(a - rear) >= lookahead:
+        return a
+    pieces = [(a, starts[first] + seg[first] - a, False)] + [
+        (starts[i], seg[i], False) for i in range(first + 1, len(seg))
+    ]
+    pieces.append((points[-1], seg[-1] / lengths[-1], True))  # the straight continuation (a ray)
+    for origin, d, ray in pieces:
+        if ray or np.linalg.norm(origin + d - rear) >= lookahead:
+            w = origin - rear  # |w + t d| = lookahead, the larger root (w is inside the circle)
+            qa, qb, qc = d @ d, 2.0 * d @ w, w @ w - lookahead**2
+            if qa < 1e-12:
+                continue
+            t = (-qb + math.sqrt(max(qb * qb - 4 * qa * qc, 0.0))) / (2 * qa)
+            return origin + t * d
+    return points[-1]
 
 
 class TrajectoryController:

@@ -13,9 +13,11 @@ from __future__ import annotations
 
 import math
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field, fields
 
 import numpy as np
+import torch
 
 from uad.closed_loop.command import END_MARGIN, LOOKAHEAD, route_command
 from uad.closed_loop.controller import ControllerConfig, TrajectoryController
@@ -37,6 +39,10 @@ class ClosedLoopConfig:
     render_range: float = 100.0  # m: actors drawn by the cameras (as the data)
     command_lookahead: float = LOOKAHEAD  # m (uad.closed_loop.command)
     command_end_margin: float = END_MARGIN  # m
+    # torch threads while the agent plans (0 = leave torch's setting). One thread: a batch of one at the
+    # synthetic size gains little from two, and on a busy 2-core machine two spinning threads made a
+    # forward 100x slower (measured: 28 ms on one thread, 3-4 s on two)
+    torch_threads: int = 1
     vehicle: VehicleConfig = field(default_factory=VehicleConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     score: ScoreConfig = field(default_factory=ScoreConfig)
@@ -59,6 +65,18 @@ class ClosedLoopConfig:
                     )
                 d[key] = sub(**d[key])
         return cls(**d)
+
+
+@contextmanager
+def torch_threads(count: int):
+    before = torch.get_num_threads()
+    if count > 0 and count != before:
+        torch.set_num_threads(count)
+    try:
+        yield
+    finally:
+        if count > 0 and count != before:
+            torch.set_num_threads(before)
 
 
 def to_world(points: np.ndarray, pose: tuple) -> np.ndarray:
@@ -116,7 +134,8 @@ def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, re
             )
             status = ego_status(world.ego_speed, world.ego_accel, world.ego_yaw_rate)
             batch = observer.batch(status, command)
-            plan = check_plan(agent.plan(batch), agent)
+            with torch_threads(cfg.torch_threads):
+                plan = check_plan(agent.plan(batch), agent)
             statuses.append(status)
             plans.append(plan)
             t2 = time.perf_counter()

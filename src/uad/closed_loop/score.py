@@ -129,8 +129,13 @@ def summarize(results: list[RouteResult]) -> dict:
         "sim_s": sim,
         "wall_s": wall,
         "ticks": int(sum(r.timing.get("ticks", 0) for r in results)),
-        "departure_share": float(np.nanmean([r.departure_share for r in results])),
+        "departure_share": _finite_mean([r.departure_share for r in results]),
         "timing_s": {
             k: sum(r.timing.get(k, 0.0) for r in results) for k in ("render", "model", "simulation", "total")
         },
     }
+
+
+def _finite_mean(values: list) -> float:
+    finite = [v for v in values if np.isfinite(v)]
+    return float(np.mean(finite)) if finite else float("nan")
