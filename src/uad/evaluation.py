@@ -78,11 +78,12 @@ def fit_train_baselines(datamodule, names, seed: int = 0) -> dict:
     """{name: baseline} fitted on the train split's planning inputs (no images), timed in the log."""
     start = time.perf_counter()
     inputs = datamodule.dataset("train").planning_inputs()
-    loaded = time.perf_counter()
+    loaded, cpu = time.perf_counter(), time.process_time()
     baselines = fit_baselines(inputs, names, seed)
     rank_zero_info(
         f"baselines {list(names)}: planning inputs of {len(inputs['command'])} train samples in "
-        f"{loaded - start:.1f} s, fitted in {time.perf_counter() - loaded:.1f} s"
+        f"{loaded - start:.1f} s, fitted in {time.perf_counter() - loaded:.1f} s "
+        f"({time.process_time() - cpu:.1f} s of CPU)"
     )
     return baselines
 
