@@ -4,7 +4,11 @@
 
 command shares (UniAD rule on the 3 s GT trajectory), GT objects per sample per class (within the
 dataset's box range), mean expert speed, and the share of samples where the expert brakes for an
-obstacle (or stands behind one), with the breakdown of what limits its speed.
+obstacle (or stands behind one), with the breakdown of what limits its speed. Two rows for closed
+loop (docs/closed_loop.md): the share of samples whose expert future departs by more than 2 m (and
+4 m) from the constant-turn-rate-and-acceleration extrapolation of its current speed, acceleration and
+yaw rate (`uad.closed_loop.situations`: what a planner reading only ego state cannot foresee), and how
+often the closed-loop route command (next manoeuvre within 10 m) agrees with the UniAD command.
 """
 
 from __future__ import annotations
@@ -15,21 +19,31 @@ from collections import Counter
 import numpy as np
 
 from uad.classes import CLASSES
+from uad.closed_loop.command import scene_future_commands, scene_route_commands
+from uad.closed_loop.situations import DEPARTURE, departure
 from uad.data.synthetic import SyntheticTownDataset
 from uad.geometry import COMMAND_NAMES
 
 
 def split_statistics(dataset: SyntheticTownDataset) -> dict:
     commands, classes, reasons = Counter(), Counter(), Counter()
-    speeds, braking = [], []
+    speeds, braking, status, future, mask, reasons_list = [], [], [], [], [], []
     for index in range(len(dataset)):
         ann = dataset.annotations(index)
+        status.append(ann["ego_status"].numpy())
+        future.append(ann["gt_traj"].numpy())
+        mask.append(ann["gt_traj_mask"].numpy())
         commands[COMMAND_NAMES[int(ann["command"])]] += 1
         classes.update(CLASSES[int(c)] for c in ann["gt_boxes_3d"]["label"])
         reasons[ann["meta"]["reason"]] += 1
+        reasons_list.append(ann["meta"]["reason"])
         speeds.append(ann["meta"]["speed"])
         braking.append(ann["meta"]["braking"])
     n = len(dataset)
+    gap = departure(np.stack(status), np.stack(future), np.stack(mask))
+    scenes = [dataset.scene(i) for i in range(dataset.num_scenes)]
+    route = np.concatenate([scene_route_commands(sc) for sc in scenes])
+    uniad = np.concatenate([scene_future_commands(sc) for sc in scenes])
     return {
         "samples": n,
         "commands": {c: commands[c] / n for c in COMMAND_NAMES},
@@ -39,6 +53,16 @@ def split_statistics(dataset: SyntheticTownDataset) -> dict:
         "stopped": float(np.mean(np.asarray(speeds) < 0.5)),
         "braking_for_obstacle": float(np.mean(braking)),
         "limited_by": {r: reasons[r] / n for r in sorted(reasons)},
+        "departs": float(np.mean(gap > DEPARTURE)),
+        "departs_4m": float(np.mean(gap > 4.0)),
+        "departs_by_reason": {
+            r: float(np.mean(gap[np.array(reasons_list) == r] > DEPARTURE)) for r in sorted(reasons)
+        },
+        "route_command_agreement": float(np.mean(route == uniad)),
+        "route_command_agreement_by_command": {
+            c: float(np.mean(route[uniad == k] == k)) if (uniad == k).any() else float("nan")
+            for k, c in enumerate(COMMAND_NAMES)
+        },
     }
 
 
@@ -58,6 +82,16 @@ def to_markdown(stats: dict, split: str) -> str:
     lines.append(f"| expert brakes for an obstacle | {100 * stats['braking_for_obstacle']:.1f} % |")
     for r, share in stats["limited_by"].items():
         lines.append(f"| speed limited by {r} | {100 * share:.1f} % |")
+    lines.append(
+        f"| expert's next 3 s depart > {DEPARTURE:g} m (> 4 m) from its ego-state extrapolation | "
+        f"{100 * stats['departs']:.1f} % ({100 * stats['departs_4m']:.1f} %) |"
+    )
+    for r, share in stats["departs_by_reason"].items():
+        lines.append(f"| ... of the samples limited by {r} | {100 * share:.1f} % |")
+    per = ", ".join(f"{c} {100 * v:.1f} %" for c, v in stats["route_command_agreement_by_command"].items())
+    lines.append(
+        f"| route command = UniAD command | {100 * stats['route_command_agreement']:.1f} % ({per}) |"
+    )
     return "\n".join(lines)
 
 

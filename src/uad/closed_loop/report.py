@@ -35,7 +35,7 @@ def benchmark_line(summary: dict) -> str:
         f"{summary['sim_s'] / total:.2f} simulated s per wall s ({summary['sim_s']:.0f} s in {total:.0f} s): "
         f"render {t['render']:.1f} s ({100 * t['render'] / total:.0f} %), model {t['model']:.1f} s "
         f"({100 * t['model'] / total:.0f} %, {1000 * t['model'] / ticks:.0f} ms per plan), simulation "
-        f"{t['simulation']:.1f} s ({100 * t['simulation'] / total:.0f} %)"
+        f"{t['simulation']:.1f} s ({100 * t['simulation'] / total:.0f} %), animation {t['animation']:.1f} s"
     )
 
 

@@ -51,3 +51,44 @@ def departs(
 ) -> np.ndarray:
     """bool [S]: the expert's next 3 s depart from what its current state foretells."""
     return departure(ego_status, future, mask) > threshold
+
+
+def route_situations(world, start: float, length: float) -> dict:
+    """What the route holds that calls for seeing, between arc lengths start and start + length:
+    leaders on the ego's path (and how many will stop), pedestrians that will cross one of its roads,
+    road works (cones / barriers within 3 m of the path) and parked vehicles beside it."""
+    from uad.classes import CLASS_TO_GROUP
+
+    path = world.route.path
+    lo, hi = int(start / path.step), int((start + length) / path.step) + 1
+    points = path.points[lo:hi]
+    ego_row = world.movers.points[-1]
+    leaders = [i for i in range(len(world.v_ids)) if np.array_equal(world.movers.points[i], ego_row)]
+    edges = {lane[2] for a, b, lane in world.route.lanes if b > start and a < start + length}
+    crossing = 0
+    for w in world.walkers.walkers:
+        if np.isfinite(w.t_cross) and any(np.array_equal(w.base.points, _centre(world, e)) for e in edges):
+            crossing += 1
+
+    def near(ids, radius):
+        xy = world.static_xy[np.isin(world.s_ids, ids)]
+        if not len(xy) or not len(points):
+            return 0
+        d = np.sqrt(((xy[:, None] - points[None]) ** 2).sum(-1)).min(1)
+        return int((d < radius).sum())
+
+    groups = np.array([CLASS_TO_GROUP[world.names[a]] for a in world.s_ids], dtype=object)
+    return {
+        "leaders": len(leaders),
+        "leaders_that_stop": int(sum(np.isfinite(world.movers.stop_s[i]) for i in leaders)),
+        "crossing_pedestrians": crossing,
+        "road_works": near(world.s_ids[groups == "barrier"], 3.0),
+        "parked_vehicles": near(world.s_ids[groups == "vehicle"], 4.0),
+    }
+
+
+def _centre(world, edge: int) -> np.ndarray:
+    from uad.data.synthetic.polyline import Path
+
+    u, v = world.network.edges[edge]
+    return Path.from_points(world.network.centerline(u, v, edge)).points

@@ -13,7 +13,7 @@ from uad.data.synthetic.roads import Route
 
 
 class RouteTracker:
-    BACK, AHEAD = 2.0, 25.0  # search window behind / ahead of the last match (m)
+    BACK, AHEAD = 2.0, 3.0  # search window behind / ahead of the last match (m); ahead: 30 m/s at 10 Hz
 
     def __init__(self, route: Route):
         self.route = route
