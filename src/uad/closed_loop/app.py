@@ -47,6 +47,7 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
     agents = build_agents(names, ckpt, int(cfg.seed), fitted, int(cfg.queue_length))
     routes = route_set(cfg)
     sim = ClosedLoopConfig.from_dict(OmegaConf.to_container(cfg.sim, resolve=True))
+    out = Path(out_dir or cfg.paths.output_dir) / "closed_loop"
     log(f"{len(routes)} routes ({cfg.routes}): " + ", ".join(f"{r.name} {'/'.join(r.turns)}" for r in routes))
     summaries, results = evaluate_agents(
         agents, routes, sim, out, bool(cfg.animate), OmegaConf.to_container(cfg.animation, resolve=True), log
@@ -64,16 +65,23 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
     return summaries
 
 
-def closed_loop_after_fit(ckpt_path: str, output_dir, loggers: list, step: int, log=print) -> dict:
-    """train.py's `closed_loop=true`: the UAD agent of the trained checkpoint on the default routes
-    (conf/closed_loop.yaml as it is), written under the training run dir and logged as
-    `closed_loop/*` to every logger; returns those metrics."""
+def closed_loop_after_fit(
+    ckpt_path: str, output_dir, loggers: list, step: int, routes=True, overrides=(), log=print
+) -> dict:
+    """train.py's `closed_loop=true` (or `=<route set name>`): the UAD agent of the trained checkpoint
+    on the default (or named) routes of conf/closed_loop.yaml (plus dotlist `overrides`), written
+    under the training run dir and logged as `closed_loop/*` to every logger; returns those metrics."""
     from uad import CONFIG_DIR
 
     cfg = OmegaConf.load(Path(CONFIG_DIR) / "closed_loop.yaml")
     cfg.agent = ["uad"]
+    if isinstance(routes, str):
+        cfg.routes = routes
+    cfg = OmegaConf.merge(cfg, OmegaConf.from_dotlist(list(overrides)))
     summary = run_closed_loop(cfg, ckpt_path=ckpt_path, out_dir=output_dir, log=log)["uad"]
-    metrics = {f"closed_loop/{k}": float(summary[k]) for k in ("ds", "rc", "rc_in_lanes", "penalty", "outside_share")}
+    metrics = {
+        f"closed_loop/{k}": float(summary[k]) for k in ("ds", "rc", "rc_in_lanes", "penalty", "outside_share")
+    }
     metrics.update({f"closed_loop/{k}_per_km": float(v) for k, v in summary["per_km"].items()})
     for logger in loggers:
         logger.log_metrics(metrics, step=step)

@@ -25,7 +25,7 @@ from uad.closed_loop.monitor import RouteMonitor, ScoreConfig
 from uad.closed_loop.observation import Observer, ego_status
 from uad.closed_loop.routes import RouteSpec
 from uad.closed_loop.score import RouteResult
-from uad.closed_loop.situations import departs
+from uad.closed_loop.situations import departs, route_situations
 from uad.closed_loop.vehicle import BicycleModel, VehicleConfig
 from uad.closed_loop.world import TownWorld
 from uad.data.synthetic.simulation import DT, WARMUP
@@ -121,6 +121,7 @@ def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, re
     controller = TrajectoryController(cfg.controller, cfg.vehicle)
     agent.reset(world if agent.privileged else None)
     monitor = RouteMonitor(world, spec.length, cfg.score)
+    situations = route_situations(world, monitor.start, spec.length)
     step, end = 0, None
     timing["simulation"] += time.perf_counter() - start - timing["render"]
     while end is None:
@@ -165,6 +166,7 @@ def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, re
     if recorder is not None:
         recorder.frame(world, plan_world, monitor, command, step * DT)
     result = monitor.result(spec.name, agent.name, timing)
+    result.situations = situations
     if len({len(p) for p in plans}) == 1:
         result.departure_share = float(departs(np.stack(statuses), np.stack(plans)).mean())
     return result

@@ -64,9 +64,9 @@ class RouteResult:
     duration: float  # simulated seconds
     infractions: list = field(default_factory=list)  # [Infraction]
     timing: dict = field(default_factory=dict)  # wall seconds: render, model, simulation, total; ticks
-    departure_share: float = float(
-        "nan"
-    )  # share of ticks whose plan departs from the ego-state extrapolation
+    # share of the planning ticks whose plan departs from the ego-state extrapolation (situations.py)
+    departure_share: float = float("nan")
+    situations: dict = field(default_factory=dict)  # what the route holds (situations.route_situations)
 
     @property
     def score(self) -> dict:
@@ -86,6 +86,7 @@ class RouteResult:
             "duration_s": round(self.duration, 2),
             "infractions": [i.to_dict() for i in self.infractions],
             "departure_share": round(self.departure_share, 4),
+            "situations": self.situations,
             "timing_s": {k: round(v, 3) for k, v in self.timing.items()},
         }
 
@@ -131,7 +132,8 @@ def summarize(results: list[RouteResult]) -> dict:
         "ticks": int(sum(r.timing.get("ticks", 0) for r in results)),
         "departure_share": _finite_mean([r.departure_share for r in results]),
         "timing_s": {
-            k: sum(r.timing.get(k, 0.0) for r in results) for k in ("render", "model", "simulation", "total")
+            k: sum(r.timing.get(k, 0.0) for r in results)
+            for k in ("render", "model", "simulation", "animation", "total")
         },
     }
 

@@ -4,10 +4,17 @@ The town's walkers (`uad.data.synthetic.pedestrians`) are closed-form functions 
 the open-loop data the expert yields to them. In closed loop the ego may not be the expert, so each
 walker runs on its own clock: the clock advances with simulated time, except that a walker about to
 start its crossing holds at the kerb while a moving ego would reach its crossing in under
-`yield_time` seconds, or while the ego's body stands on it (`react=False`: never). Once on the road a walker keeps going (it
-cannot undo a step), so a walker that stepped out while the ego was further away is what the ego has
-to see and brake for. With every clock equal to the scene time the positions are exactly those of
-`walker_tracks`, which is what the open-loop scenes use.
+`yield_time` seconds, or while the ego's body stands on it. Once on the road a walker keeps going
+(it cannot undo a step), so a walker that stepped out while the ego was further away is what the ego
+has to see and brake for.
+
+Route crossers (`mark_route_crossers`: the walkers the town places to cross the ego's route, timed
+for the expert's nominal arrival 3.5-7.5 s later) are timed for the actual ego instead: one that
+reaches the kerb while the ego is still more than `CROSS_LEAD` seconds away waits there until it is
+that close, then steps out. So every agent meets them, however fast it drives; an agent faster than
+the expert still meets them by the clock, as in the data. `react=False` turns both rules off: with
+every clock equal to the scene time the positions are exactly those of `walker_tracks`, which is
+what the open-loop scenes use.
 """
 
 from __future__ import annotations
@@ -19,6 +26,7 @@ from uad.data.synthetic.polyline import pad_paths
 from uad.data.synthetic.roads import JUNCTION, ROAD_HALF
 
 EGO_BACK, EGO_FRONT = 1.55, 2.55  # m behind / ahead of the LiDAR origin the ego body reaches
+CROSS_LEAD = 5.0  # s: a route crosser steps out when the ego is this far away (the data: 3.5-7.5 s)
 
 
 class ReactiveWalkers:
@@ -28,6 +36,7 @@ class ReactiveWalkers:
         self.waiting = np.zeros(len(walkers), dtype=bool)
         self.t_cross = np.array([w.t_cross for w in walkers], dtype=np.float64)
         self.yield_time, self.react = float(yield_time), bool(react)
+        self.cross_s = np.full(len(walkers), np.nan)  # route arc length of each route crosser's crossing
         self._constants()
 
     def _constants(self) -> None:
@@ -58,6 +67,11 @@ class ReactiveWalkers:
         xy, yaw, speed = self.tracks(self.clock)
         return xy, yaw, np.where(self.waiting, 0.0, speed)
 
+    def crossing(self) -> np.ndarray:
+        """bool [P]: the walker is on the road now (between the start and the end of its crossing)."""
+        into = self.clock - self.t_cross
+        return (into > 0) & (into < self._duration)
+
     def tracks(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """`walker_tracks` with one time per walker, vectorised over walkers (same formulas)."""
         crossing = np.clip(t - self.t_cross, 0.0, self._duration)
@@ -87,13 +101,27 @@ class ReactiveWalkers:
             out[n] = w.base.points[np.argmin(((w.base.points - xy[0, 0]) ** 2).sum(1))]
         return out
 
-    def advance(self, dt: float, ego_pose: tuple, ego_speed: float) -> None:
-        """Advance every clock by dt, holding walkers at the kerb for an approaching ego."""
+    def mark_route_crossers(self, path, max_offset: float = 8.0) -> None:
+        """Find the walkers whose crossing is on the route (a sidewalk beside it, parallel to it)."""
+        for p in np.flatnonzero(np.isfinite(self.t_cross)):
+            kerb = self.tracks(np.where(np.arange(self.n) == p, self.t_cross, 0.0))[0][p]
+            d = ((path.points - kerb) ** 2).sum(1)
+            i = int(np.argmin(d))
+            w = self.walkers[p]
+            _, heading = w.base.at(float(np.argmin(((w.base.points - kerb) ** 2).sum(1))) * w.base.step)
+            if d[i] < max_offset**2 and abs(np.cos(heading - path.heading[i])) > 0.9:
+                self.cross_s[p] = i * path.step
+
+    def advance(self, dt: float, ego_pose: tuple, ego_speed: float, ego_s: float = 0.0) -> None:
+        """Advance every clock by dt, holding walkers at the kerb for an approaching ego (and route
+        crossers for an ego still more than CROSS_LEAD away; ego_s = its route arc length)."""
         starting = (self.clock <= self.t_cross) & (self.t_cross < self.clock + dt + 1e-9)
         hold = np.zeros(len(self.walkers), dtype=bool)
         if self.react and starting.any():
             rows = np.flatnonzero(starting)
             hold[rows] = self._ego_near(self.crossing_points(rows), ego_pose, ego_speed)
+            gap = self.cross_s[rows] - ego_s - EGO_FRONT  # NaN for walkers off the route
+            hold[rows] |= (gap > 0) & (gap > CROSS_LEAD * max(ego_speed, 1.0))
         self.waiting = hold
         self.clock = np.where(hold, self.t_cross, self.clock + dt)
 

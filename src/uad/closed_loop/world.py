@@ -8,7 +8,8 @@ touched; its pieces are reused). It then steps at 10 Hz like `simulate_scene`, e
   model). It stays the last row of the IDM `Movers`, with the arc length of its actual position on
   the route and its actual speed, so background vehicles treat it as they treat the expert in the
   data: as a leader to follow and, in a crossing conflict, as the one that yields;
-- pedestrians wait at the kerb for an approaching ego (`ReactiveWalkers`);
+- pedestrians wait at the kerb for an approaching ego, and those whose crossing is on the route step
+  out when the actual ego is 5 s away rather than when the expert would have been (`ReactiveWalkers`);
 - nothing blocks a lane for good (`passable`): lane-blocking parked vehicles are left out (their
   rows keep NaN positions, so nothing draws or hits them) and background vehicles pass road works.
 
@@ -75,6 +76,8 @@ class TownWorld:
         )
         self.w_ids = np.array([w[0] for w in spawned.walkers], dtype=np.int64)
         self.walkers = ReactiveWalkers([w[1] for w in spawned.walkers], -WARMUP, yield_time, reactive)
+        if reactive:
+            self.walkers.mark_route_crossers(ego.route.path)
         paths = [(v[1], self.movers.width[i]) for i, v in enumerate(vehicles)] + [(ego.route.path, EGO_WIDTH)]
         statics = [s for s in spawned.statics if not (reactive and self._lane_blocker(s, paths))]
         self.absent = sorted({s[0] for s in spawned.statics} - {s[0] for s in statics})
@@ -147,9 +150,15 @@ class TownWorld:
         self.ego_pose, self.ego_speed = pose, float(speed)
         self.tracker.update(self.ego_pose[:2])
 
-    def _step(self, movers: Movers, walkers: ReactiveWalkers, ego_pose, ego_speed) -> None:
-        """One IDM + walker step; ego_pose None = the ego row is an IDM mover (expert, rollouts)."""
-        if ego_pose is not None:  # the ego row follows the actual ego: its arc length and speed
+    def _step(
+        self, movers: Movers, walkers: ReactiveWalkers, ego_pose, ego_speed, anticipate: float = 0.0
+    ) -> None:
+        """One IDM + walker step; ego_pose None = the ego row is an IDM mover (expert, rollouts).
+        `anticipate` > 0 stretches every crossing pedestrian's footprint over where it walks in that
+        many seconds (IDM only sees what is in the corridor now, so a pedestrian stepping into the
+        lane from the far side would be seen too late)."""
+        external = ego_pose is not None
+        if external:  # the ego row follows the actual ego: its arc length and speed
             movers.s[-1], movers.v[-1] = self.tracker.s, ego_speed
         xy, yaw = movers.pose()
         centre = xy.copy()
@@ -159,30 +168,39 @@ class TownWorld:
             centre[-1] += EGO_CENTER_AHEAD * np.array([math.cos(yaw[-1]), math.sin(yaw[-1])])
             ego_pose, ego_speed = (float(xy[-1, 0]), float(xy[-1, 1]), float(yaw[-1])), float(movers.v[-1])
         w_xy, w_yaw, w_speed = walkers.state()
+        length = self._length
+        if anticipate > 0 and walkers.n:
+            reach = np.where(walkers.crossing(), w_speed * anticipate, 0.0)  # (P,)
+            w_xy = w_xy + 0.5 * reach[:, None] * np.stack([np.cos(w_yaw), np.sin(w_yaw)], 1)
+            length = length.copy()
+            rows = len(self.v_ids) + 1 + np.arange(walkers.n)
+            length[rows] = length[rows] + reach
         objects = Objects(
             xy=np.concatenate([centre, w_xy, self.static_xy]),
             yaw=np.concatenate([yaw, w_yaw, self.static_yaw]),
-            length=self._length,
+            length=length,
             width=self._width,
             speed=np.concatenate([movers.v, w_speed, np.zeros(len(self.s_ids))]),
             group=self._group,
             mover=self._mover,
             static=self._static,
         )
+        ego_s = self.tracker.s if external else float(movers.s[-1])
         step_movers(movers, objects, DT)
-        walkers.advance(DT, ego_pose, ego_speed)
+        walkers.advance(DT, ego_pose, ego_speed, ego_s)
 
-    def expert_rollout(self, steps: int, every: int) -> np.ndarray:
+    def expert_rollout(self, steps: int, every: int, anticipate: float = 2.0) -> np.ndarray:
         """The town expert's future from now (privileged): a copy of the world runs `steps` steps with
         the ego as the IDM mover on its route from its current arc length and speed; returns the ego's
-        world positions [steps // every, 2] every `every` steps."""
+        world positions [steps // every, 2] every `every` steps. The rollout's ego anticipates crossing
+        pedestrians by `anticipate` seconds (see `_step`)."""
         m = self.movers
         movers = replace(m, s=m.s.copy(), v=m.v.copy(), stop_s=m.stop_s.copy(), stop_time=m.stop_time.copy())
         walkers = self.walkers.copy()
         movers.s[-1], movers.v[-1] = self.tracker.s, self.ego_speed
         out = []
         for i in range(1, steps + 1):
-            self._step(movers, walkers, None, None)
+            self._step(movers, walkers, None, None, anticipate)
             if i % every == 0:
                 out.append(movers.pose()[0][-1].copy())
         return np.array(out)
