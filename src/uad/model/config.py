@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from uad.geometry import num_sectors, rotation_quarter_turns
 
 PRETRAINED_CHOICES = ("none", "imagenet", "coco", "nuimages")
+FREE_NATS_SCOPES = ("step", "sum")
 
 
 @dataclass
@@ -77,12 +78,29 @@ class DecoderConfig:
     circular_update: bool = True  # False: the sector features stay F_a in every layer
     heads: int = 8
     min_std: float = 0.1  # floor of the Gaussian heads' sigma (keeps the KL finite)
+    # Remedies for a posterior collapsing onto the prior (L_drm -> 0); the defaults are the paper's plain
+    # KL(posterior || prior). kl_balance = alpha of DreamerV2's KL balancing:
+    # alpha * KL(sg(post) || prior) + (1 - alpha) * KL(post || sg(prior)) (DreamerV2: 0.8); null = off
+    kl_balance: float | None = None
+    # free nats: the KL (nats, summed over sectors and channels) counts no less than this floor, so a KL
+    # under it gets no gradient (DreamerV3: 1 nat); 0 = off. free_nats_scope: "step" clips each step's
+    # KL, "sum" the KL summed over the T steps. L_drm stays in today's units (mean per element)
+    free_nats: float = 0.0
+    free_nats_scope: str = "step"
 
     def __post_init__(self):
         if self.window < -1:
             raise ValueError(f"model.decoder.window={self.window} must be >= -1 (-1 = all sectors)")
         if self.min_std <= 0:
             raise ValueError(f"model.decoder.min_std={self.min_std} must be > 0")
+        if self.kl_balance is not None and not 0 <= self.kl_balance <= 1:
+            raise ValueError(f"model.decoder.kl_balance={self.kl_balance} must be in [0, 1] or null")
+        if not self.free_nats >= 0:
+            raise ValueError(f"model.decoder.free_nats={self.free_nats} must be >= 0 (0 = off)")
+        if self.free_nats_scope not in FREE_NATS_SCOPES:
+            raise ValueError(
+                f"model.decoder.free_nats_scope={self.free_nats_scope!r} must be one of {FREE_NATS_SCOPES}"
+            )
 
 
 @dataclass
@@ -102,6 +120,29 @@ class LossConfig:
         for key, value in dataclasses.asdict(self).items():
             if not value >= 0:
                 raise ValueError(f"model.loss.{key}={value} must be >= 0 (0 disables the term)")
+
+
+@dataclass
+class DetectionHeadConfig:
+    """The paper's Tab. 8 row: a CenterPoint-style 3D detection head on F_b. Off by default; when on,
+    training reads `gt_boxes_3d` (3D manual labels, evaluation-only otherwise: DESIGN.md §3)."""
+
+    enabled: bool = False
+    weight: float = 1.0  # weight of L_det in L
+    box_weight: float = 0.25  # weight of the box L1 inside L_det (CenterPoint's regression weight)
+    min_radius: int = 1  # floor of each box's Gaussian radius on the heatmap, in BEV cells
+    min_overlap: float = 0.1  # CenterNet's Gaussian radius: IoU the box keeps at a corner shifted by r
+
+    def __post_init__(self):
+        if not self.weight >= 0 or not self.box_weight >= 0:
+            raise ValueError(
+                f"model.detection_head.weight={self.weight} and box_weight={self.box_weight} must be >= 0"
+            )
+        if self.min_radius < 0 or not 0 < self.min_overlap < 1:
+            raise ValueError(
+                f"model.detection_head.min_radius={self.min_radius} must be >= 0 and "
+                f"min_overlap={self.min_overlap} in (0, 1)"
+            )
 
 
 VIEW_COMMANDS = ("rederive", "keep")
@@ -127,7 +168,9 @@ class AugmentConfig:
         if self.start_step < 0:
             raise ValueError(f"model.augment.start_step={self.start_step} must be >= 0")
         if self.original_weight is not None and not 0 < self.original_weight <= 1:
-            raise ValueError(f"model.augment.original_weight={self.original_weight} must be in (0, 1] or null")
+            raise ValueError(
+                f"model.augment.original_weight={self.original_weight} must be in (0, 1] or null"
+            )
         turns = []
         for r in self.rotations:
             try:
@@ -161,6 +204,7 @@ class UADConfig:
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     loss: LossConfig = field(default_factory=LossConfig)
     augment: AugmentConfig = field(default_factory=AugmentConfig)
+    detection_head: DetectionHeadConfig = field(default_factory=DetectionHeadConfig)
 
     def __post_init__(self):
         if isinstance(self.bev_size, (list, tuple)):
@@ -242,4 +286,5 @@ _SUBCONFIGS = {
     "planner": PlannerConfig,
     "loss": LossConfig,
     "augment": AugmentConfig,
+    "detection_head": DetectionHeadConfig,
 }

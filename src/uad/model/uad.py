@@ -7,6 +7,9 @@ F_b (returned by forward as `bev`) and reruns partition -> decode -> plan on eac
 A term whose weight is 0 is neither computed nor is its head built (objectness for spat, the
 Gaussian heads for drm, the direction head for dir; cons skips the comparison). The plan head is the
 model's output, so imi = 0 only drops the term.
+
+`model.detection_head.enabled` (Tab. 8, off by default: not built) adds a 3D detection head on F_b:
+forward returns its maps, and loss adds L_det from `gt_boxes_3d` (3D labels) on the original view.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ from uad.model.angular import AngularPerception, Partition
 from uad.model.backbone import Backbone
 from uad.model.bev_encoder import BEVEncoder
 from uad.model.config import UADConfig
+from uad.model.detection_head import DetectionHead
 from uad.model.direction_aware import rotate_ego_status, rotate_features, view_targets
 from uad.model.dreaming_decoder import DreamingDecoder
 from uad.model.planner import Planner
@@ -51,6 +55,10 @@ class UAD(nn.Module):
             heading_token=cfg.augment.heading_token,
         )
         self._neighbours = self.sectors.neighbours(cfg.decoder.window)
+        # built last, and only when on, so the other parameters initialise as without it
+        self.detection = (
+            DetectionHead(cfg.detection_head, c, self.grid) if cfg.detection_head.enabled else None
+        )
         if cfg.channels_last:
             self.backbone.to(memory_format=torch.channels_last)
         if cfg.compile:
@@ -123,6 +131,7 @@ class UAD(nn.Module):
         out = {
             "objectness": part["objectness"],
             "kl": dec["kl"],
+            "kl_sum": dec["kl_sum"] if self.config.decoder.free_nats else None,
             **self.plan(dec["queries"], command, ego_status, heading),
         }
         return {k: v for k, v in out.items() if v is not None}
@@ -141,6 +150,8 @@ class UAD(nn.Module):
             self.encode_images(images), x["lidar2img"], x["ego_motion"], hw, x.get("ego_status")
         )
         out = self.head(bev, x["command"], x.get("ego_status"))
+        if self.detection is not None:
+            out.update(self.detection(bev))
         if self.training:
             out["bev"] = bev
         return out
@@ -170,7 +181,7 @@ class UAD(nn.Module):
             if w.spat:
                 parts["spat"].append(losses.spatial_loss(out["objectness"], tgt["y_obj"]))
             if w.drm:
-                parts["drm"].append(losses.dreaming_loss(out["kl"]))
+                parts["drm"].append(self._dreaming_loss(out))
             if w.imi:
                 parts["imi"].append(losses.imitation_loss(out["traj"], tgt["gt_traj"], tgt["gt_traj_mask"]))
             if w.dir:
@@ -190,7 +201,28 @@ class UAD(nn.Module):
             elif v:
                 terms[k] = (torch.stack(v) * weights.to(v[0])).sum()
         total = sum(getattr(w, k) * terms[k] for k in TERMS)
+        if w.drm and cfg.decoder.free_nats:  # the unclipped KL, which the floor hides in train/drm
+            terms["drm_kl"] = torch.stack([o["kl"].mean() for _, o, _ in views]).mean()
+        if self.detection is not None:
+            terms["det"] = self._detection_loss(batch, outputs)
+            total = total + cfg.detection_head.weight * terms["det"]
         return total, {k: v.detach() for k, v in terms.items()}
+
+    def _dreaming_loss(self, out: dict) -> torch.Tensor:
+        d = self.config.decoder
+        elements = self.sectors.num_tokens * self.config.channels  # K*C latent elements per step
+        return losses.dreaming_loss(out["kl"], out.get("kl_sum"), d.free_nats, d.free_nats_scope, elements)
+
+    def _detection_loss(self, batch: dict, outputs: dict) -> torch.Tensor:
+        """L_det on the original view from `gt_boxes_3d`: the one loss that needs 3D manual labels."""
+        if "gt_boxes_3d" not in batch:
+            raise KeyError(
+                "model.detection_head.enabled=true trains on 3D labels: the training batch has no "
+                f"'gt_boxes_3d' (keys: {sorted(batch)})"
+            )
+        targets = self.detection.targets(batch["gt_boxes_3d"], outputs["det_heatmap"].device)
+        box_weight = self.config.detection_head.box_weight
+        return losses.detection_loss(outputs["det_heatmap"], outputs["det_box"], targets, box_weight)
 
     def _view_weights(self, views: int) -> torch.Tensor:
         """[views] weights of the original view and the rotated ones in each supervised term."""
