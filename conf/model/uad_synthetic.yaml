@@ -1,4 +1,5 @@
-# CPU-sized UAD for the synthetic town (`make train`): ResNet-18, 64x112 input, BEV 32x32 of 2 m cells, C=64.
+# CPU-sized UAD for the synthetic town (`make train`): EfficientNet-Lite0 from ImageNet, 64x112 input, BEV 32x32
+# of 2 m cells, C=64, the paper's diamond inputs (CAN bus + ego status in the planner), views on.
 # Plain node matching uad.model.config.UADConfig; build with UAD.from_dict(OmegaConf.to_container(cfg.model)).
 bev_size: 32          # BEV cells per side (square grid); label/data configs interpolate ${model.bev_size}
 half_range: 32.0      # metres from the ego to the BEV edge (3 s at 10 m/s fits); interpolated by label/data configs
@@ -7,18 +8,18 @@ num_steps: 6          # T future steps (0.5 s each) = dreaming-decoder layers = 
 angular: true         # false: no-angular ablation, BEV cells act as sectors
 theta: 4.0            # partition angle in degrees (K = 360 / theta), must divide 360
 delta: 1.2            # direction-label threshold in metres
-use_ego_status: false # feed ego_status to the plan head (the paper's diamond rows)
+use_ego_status: true  # feed ego_status to the plan head (the paper's diamond rows; chosen on val, README)
 image_size: [64, 112] # expected input [H, W] (the data config owns the size; null = accept any)
 compile: false        # torch.compile backbone + BEV encoder
 channels_last: false  # channels_last memory format in the backbone
 backbone:
-  name: resnet18      # any timm model with features_only; efficientnet_lite0 = timm's TF-ported tf_efficientnet_lite0
-  pretrained: none    # none | imagenet | coco | nuimages -> <weights_dir>/<name>_<pretrained>.pth; efficientnet_lite0 + imagenet reads the pip package of the `pretrained` extra
+  name: efficientnet_lite0 # any timm model with features_only; efficientnet_lite0 = timm's TF-ported tf_efficientnet_lite0
+  pretrained: imagenet # none | imagenet | coco | nuimages -> <weights_dir>/<name>_<pretrained>.pth; efficientnet_lite0 + imagenet reads the pip package of the `pretrained` extra
   checkpoint: null    # explicit local weight file, wins over `pretrained`; nothing is downloaded
   weights_dir: weights # folder searched by `pretrained`
   out_indices: [2, 3, 4] # timm feature levels fed to the FPN (strides 8, 16, 32)
   frozen_stages: -1   # -1: train all (random init); 1 = stem + stage 1 frozen (BEVFormer)
-  norm_eval: false    # BatchNorm in eval mode while training (true with pretrained weights)
+  norm_eval: true     # BatchNorm in eval mode while training (true with pretrained weights)
 encoder:
   layers: 1           # BEVFormer encoder layers
   heads: 4            # deformable-attention heads
@@ -27,7 +28,7 @@ encoder:
   pillar_heights: [-4.5, -2.17, 0.17, 2.5] # metres (z up, LiDAR origin) of each query's pillar points
   ffn_dim: 128        # encoder FFN hidden width
   chunk: 8192         # queries per grid_sample chunk (memory bound)
-  can_bus: false       # BEVFormer CAN-bus embedding (ego motion + ego_status) on every BEV query (UniAD: on)
+  can_bus: true        # BEVFormer CAN-bus embedding (ego motion + ego_status) on every BEV query (UniAD: on)
 perception:
   heads: 4            # angular-query cross-attention heads
   ffn_dim: 128        # FFN hidden width after the angular cross-attention
@@ -46,7 +47,7 @@ loss:                 # weights of Eq. 7; 0 disables the term and its computatio
   cons: 1.0           # directional consistency L1
 augment:
   rotations: [90, 180, 270] # degrees of the direction-aware views; [] = no directional augmentation
-  command: rederive    # rotated view's command: rederive (UniAD rule on the rotated GT) | keep (the original)
-  heading_token: false # tell the planner the ego's heading in the view (cos r, sin r), 0 at inference
+  command: keep        # rotated view's command: rederive (UniAD rule on the rotated GT) | keep (the original)
+  heading_token: true  # tell the planner the ego's heading in the view (cos r, sin r), 0 at inference
   start_step: 0        # training step from which the rotated views are added
-  original_weight: null # share of the original view in each supervised term (null: plain mean over views)
+  original_weight: 0.5 # share of the original view in each supervised term (null: plain mean over views)
