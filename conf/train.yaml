@@ -31,6 +31,12 @@ evaluate: true
 # non-camera inputs and trajectories, no images); [] for none. The tables compare the model with the
 # one that reads its own non-camera inputs (ego_motion_mlp, or ego_state_mlp with ego status)
 baseline: [mean_trajectory, constant_velocity, ego_motion_mlp, ego_state_mlp]
+# reuse a finished run whose resolved config and seed equal this job's (uad.run_reuse): the job copies
+# its results and trains nothing. On in every ablation table (conf/ablation/base/full_method.yaml)
+reuse:
+  enabled: false
+  index_dir: ${paths.log_dir}/run_index   # one <fingerprint>.json per finished run
+  same_code: false                        # true: the twin must also come from the same git commit
 # ratio of the backbone's learning rate to the rest (BEVFormer / UniAD: 0.1)
 backbone_lr_mult: 0.1
 # open-loop metric protocols computed during validation and evaluation

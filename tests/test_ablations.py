@@ -56,7 +56,9 @@ def test_ablation_file_sweeps_exactly_the_tables_rows(name):
     assert text.startswith("# @package _global_\n")
     assert f"python train.py -m ablation={name}" in text  # the command that runs it
     params = yaml.safe_load(text)["hydra"]["sweeper"]["params"]
-    assert params == {f"+rows/{name}": ",".join(r.key for r in table.rows)}
+    # every row at three seeds by default (a `seed=` override on the command line replaces the list)
+    assert params == {f"+rows/{name}": ",".join(r.key for r in table.rows), "seed": "1,2,3"}
+    assert table.reference in [r.key for r in table.rows]
     files = sorted(p.stem for p in (CONF / "rows" / name).glob("*.yaml"))
     assert files == sorted(r.key for r in table.rows)
     for row in table.rows:
@@ -95,6 +97,7 @@ def test_every_job_composes_to_its_row(experiment):
     assert counts == {
         "main": 3, "losses": 6, "dreaming": 4, "direction": 3, "angular": 2, "scenes": 2,
         "partition_angle": 6, "delta": 5, "backbone": 6, "gt_boxes": 4, "roi": 6, "resolution": 3,
+        "detection_head": 2,
     }  # fmt: skip
 
 
@@ -148,8 +151,8 @@ def test_make_tables_marks_failed_and_missing_rows(tmp_path):
         "6",
     ]  # the paper's six rows, in order
     assert "3.25" in lines["1"] and "failed" not in lines["1"]
-    # the row's same-input baseline in three trailing columns: name, Avg L2, Avg collision
-    assert lines["1"].rstrip().endswith("| Ego-motion MLP | 9.00 | 2.00 |")
+    # the row's same-input baseline in three trailing columns (name, Avg L2, Avg collision), then its seeds
+    assert lines["1"].rstrip().endswith("| Ego-motion MLP | 9.00 | 2.00 | 1 |")
     assert lines["6"].count("failed") == 8 + 3 and lines["2"].count("missing") == 8 + 3
     assert "9.00" in lines["Ego-motion MLP"]  # --baseline: the baseline rows themselves
     assert "RuntimeError: loss is nan at step 7" in md
@@ -167,7 +170,7 @@ def test_make_tables_main_and_command_layouts(tmp_path):
     assert (
         ego.split("|")[3].strip() == "0.75" and ego.split("|")[7].strip() == "1.25"
     )  # BEV-Planner collision
-    assert ego.rstrip().endswith("| - | - | - | - |")  # a metrics.json from before the baselines package
+    assert ego.rstrip().endswith("| - | - | - | 1 | - |")  # a metrics.json from before the baselines package
     # the ego-status row is compared with the ego-state MLP, in its block's columns (TemAvg L2, BEV-Planner col)
     _job(tmp_path / "main2", 0, "+rows/main=uad", _report(_metrics(1.5, 0.25), _metrics(2.0, 0.5)))
     _job(
@@ -175,8 +178,8 @@ def test_make_tables_main_and_command_layouts(tmp_path):
     )
     md = mt.main([str(tmp_path / "main2"), "--fps", "none"]).read_text()
     rows = [ln for ln in md.splitlines() if ln.startswith(("| UAD (Ours)", "| UAD‡⋄"))]
-    assert rows[0].rstrip().endswith("| Ego-motion MLP | 2.00 | 0.50 | - |")
-    assert rows[1].rstrip().endswith("| Ego-state MLP | 0.50 | 1.75 | - |")
+    assert rows[0].rstrip().endswith("| Ego-motion MLP | 2.00 | 0.50 | 1 | - |")
+    assert rows[1].rstrip().endswith("| Ego-state MLP | 0.50 | 1.75 | 1 | - |")
     # every baseline row of a finished job follows each block, unless --no-baseline
     assert sum(ln.startswith("| Ego-motion MLP |") for ln in md.splitlines()) == 3
     md = mt.main([str(tmp_path / "main2"), "--fps", "none", "--no-baseline"]).read_text()
@@ -214,7 +217,7 @@ SMALLER = ["data.batch_size=1", "trainer.limit_train_batches=1", "trainer.limit_
 def test_tiny_losses_sweep_end_to_end(tmp_path):
     """Two jobs of the losses table train, evaluate and come back as rows 1 and 6 of Tab. 3."""
     sweep = tmp_path / "multirun"
-    args = ["train.py", "-m", "ablation=losses", "experiment=synthetic", "+rows/losses=imi,all"]
+    args = ["train.py", "-m", "ablation=losses", "experiment=synthetic", "+rows/losses=imi,all", "seed=1"]
     proc = run_script([*args, *TINY, *SMALLER, f"hydra.sweep.dir={sweep}"], cwd=REPO)
     assert proc.returncode == 0, proc.stderr[-3000:]
     rows = [yaml.safe_load((sweep / n / ".hydra" / "overrides.yaml").read_text())[0] for n in ("0", "1")]
@@ -227,7 +230,7 @@ def test_tiny_losses_sweep_end_to_end(tmp_path):
     )
     for line in (first, last):
         cells = [c.strip() for c in line.strip("|").split("|")][6:]
-        assert len(cells) == 8 + 3 and all(float(c) >= 0 for c in cells[:8] + cells[9:]), line
+        assert len(cells) == 8 + 3 + 1 and all(float(c) >= 0 for c in cells[:8] + cells[9:]), line
         assert cells[8] == "Ego-motion MLP", line  # the strict synthetic model's same-input baseline
     assert sum("missing" in ln for ln in lines) == 4 + 4  # rows 2-5 in the table and in the job list
     assert (tmp_path / "out" / "tables.tex").is_file()
@@ -244,6 +247,7 @@ def test_failed_jobs_do_not_stop_the_sweep(tmp_path):
         "ablation=backbone",
         "experiment=synthetic",
         rows,
+        "seed=1",
         f"model.backbone.weights_dir={tmp_path}",
     ]
     proc = run_script([*args, *TINY, *SMALLER, f"hydra.sweep.dir={sweep}"], cwd=REPO)
@@ -273,3 +277,46 @@ def test_make_tables_measures_fps_from_the_jobs_model_config(tmp_path):
     row = next(ln for ln in md.splitlines() if ln.startswith("| 6 | 30°"))
     assert float(row.strip("|").split("|")[-1]) > 0 and "FPS: measured" in md
     assert next(ln for ln in md.splitlines() if ln.startswith("| 1 | 1°")).rstrip().endswith("| - |")
+
+
+@pytest.mark.slow
+def test_seed_sweep_collects_into_mean_std_and_the_next_table_reuses_it(tmp_path):
+    """Two seeds of Tab. 3's full method train and collect into one mean ± std cell; their per-sample
+    files reproduce metrics.json on the same val samples; Tab. 4's full method (the same resolved
+    config) then reuses both runs instead of training."""
+    from uad.ablation_tables.seeds import MeanStd
+    from uad.metrics import per_sample
+
+    common = [*TINY, *SMALLER, "baseline=[mean_trajectory]", f"paths.log_dir={tmp_path / 'logs'}", "seed=1,2"]
+    first, second = tmp_path / "losses", tmp_path / "dreaming"
+    args = ["train.py", "-m", "ablation=losses", "experiment=synthetic", "+rows/losses=all"]
+    proc = run_script([*args, *common, f"hydra.sweep.dir={first}"], cwd=REPO)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    reports = [json.loads((first / n / "metrics.json").read_text())["rows"] for n in ("0", "1")]
+    samples = [per_sample.load(first / n / "per_sample.npz") for n in ("0", "1")]
+    assert samples[0]["token"].tolist() == samples[1]["token"].tolist()  # the same val samples
+    for report, data in zip(reports, samples):
+        for name, title in (("model", MODEL_ROW), ("mean_trajectory", "Mean trajectory")):
+            for metric in ("l2", "col"):
+                values = per_sample.sample_values(data["rows"][name], metric)
+                assert values.mean() == pytest.approx(report[title][f"noavg/{metric}_avg"], abs=1e-5)
+    l2 = MeanStd([r[MODEL_ROW]["noavg/l2_avg"] for r in reports])
+    assert l2.std > 0  # two seeds, two models
+    md = _make_tables().main([str(first), "--bootstrap", "200"]).read_text()
+    row = next(ln for ln in md.splitlines() if ln.startswith("| 6 "))
+    assert f"| {l2:.2f} ± {l2.std:.2f} |" in row and row.rstrip().endswith("| 2 |")  # cell, 2 seeds
+    drm = [json.loads((first / n / "train_terms.json").read_text())["mean_last_n"]["drm"] for n in ("0", "1")]
+    assert all(v > 0 for v in drm)
+
+    args = ["train.py", "-m", "ablation=dreaming", "experiment=synthetic", "+rows/dreaming=both"]
+    proc = run_script([*args, *common, f"hydra.sweep.dir={second}"], cwd=REPO)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    for n in ("0", "1"):
+        note = json.loads((second / n / "reused.json").read_text())
+        assert note["source"] == str((first / n).resolve()) and not (second / n / "checkpoints").exists()
+        assert (second / n / "metrics.json").read_text() == (first / n / "metrics.json").read_text()
+    md = _make_tables().main([str(second), "--bootstrap", "200"]).read_text()
+    row = next(ln for ln in md.splitlines() if ln.startswith("| 4 "))
+    cell = MeanStd(drm)
+    assert f"| {l2:.2f} ± {l2.std:.2f} |" in row and f"| {cell:.2e} ± {cell.std:.1e} |" in row
+    assert md.count("ok, reused from") == 2

@@ -12,6 +12,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import torch
 from hydra.utils import instantiate
@@ -21,6 +22,7 @@ from train_helpers import REPO, TINY, TINY_EVAL, compose_cfg, run_script
 from uad.baselines import BASELINES
 from uad.eval import evaluate
 from uad.lit import UADLitModule
+from uad.metrics import per_sample
 from uad.train import train
 
 EXPERIMENTS = sorted(p.stem for p in (REPO / "conf" / "experiment").glob("*.yaml"))
@@ -181,6 +183,15 @@ def test_train_writes_checkpoints_config_tables_and_figures(trained_run):
     assert any(k.startswith("lr-") for k in logged)
     checkpoint = torch.load(out / "checkpoints" / "last.ckpt", map_location="cpu", weights_only=False)
     assert checkpoint["hyper_parameters"]["model"]["bev_size"] == 16
+    # every sample's NoAvg numbers beside metrics.json, and the mean of each training term
+    data = per_sample.load(out / "per_sample.npz")
+    assert data["braking"].min() >= 0  # the town flags every sample
+    for name, title in (("model", "UAD (ours)"), ("mean_trajectory", "Mean trajectory")):
+        for metric in ("l2", "col"):
+            mean = per_sample.sample_values(data["rows"][name], metric).mean()
+            assert mean == pytest.approx(report["rows"][title][f"noavg/{metric}_avg"], abs=1e-5)
+    terms = json.loads((out / "train_terms.json").read_text())
+    assert terms["steps"] == 4 and set(terms["mean_last_n"]) >= {"loss", "drm", "imi", "spat", "dir", "cons"}
 
 
 @pytest.mark.slow
@@ -199,6 +210,13 @@ def test_eval_reproduces_train_time_metrics_and_refuses_other_models(trained_run
     for key, value in rows["Ego-motion MLP"].items():
         assert value == pytest.approx(objects["rows"]["Ego-motion MLP"][key], rel=1e-5, nan_ok=True), key
     assert (tmp_path / "eval" / "metrics.json").is_file() and (tmp_path / "eval" / "tables.md").is_file()
+    # eval.py writes the per-sample file too: the same samples, the same numbers as train's evaluation
+    evaluated, trained = (per_sample.load(d / "per_sample.npz") for d in (tmp_path / "eval", out))
+    assert evaluated["token"].tolist() == trained["token"].tolist() and len(trained["token"]) == 4
+    assert list(evaluated["rows"]) == ["model", *BASELINES]
+    for name in evaluated["rows"]:
+        assert np.allclose(evaluated["rows"][name]["l2"], trained["rows"][name]["l2"], atol=1e-5)
+        assert np.array_equal(evaluated["rows"][name]["col"], trained["rows"][name]["col"])
     other = compose_cfg(
         "eval",
         ["experiment=synthetic", *TINY_EVAL, "model.theta=45", "model.decoder.window=2", f"ckpt_path={best}"],
@@ -245,6 +263,12 @@ def test_ddp_sim_trains_and_evaluates_in_two_processes(tmp_path):
     rows = json.loads((run_dir / "metrics.json").read_text())["rows"]
     # 1 val scene, limit 2 batches of 2 per rank, 2 ranks: the metrics (model and baselines) saw 8 samples
     assert len(rows) == 5 and all(row["noavg/n"] == 8 for row in rows.values())
+    # per-sample records gathered from both ranks on rank 0: the 8 samples once each, the same numbers
+    data = per_sample.load(run_dir / "per_sample.npz")
+    assert len(set(data["token"].tolist())) == len(data["token"]) == 8
+    for metric in ("l2", "col"):
+        mean = per_sample.sample_values(data["rows"]["model"], metric).mean()
+        assert mean == pytest.approx(rows["UAD (ours)"][f"noavg/{metric}_avg"], abs=1e-5)
     assert (
         sorted(p.name for p in tmp_path.iterdir()) == ["ddp", "logs"]
         and not (tmp_path / "logs").exists()

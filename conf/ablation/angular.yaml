@@ -1,8 +1,8 @@
 # @package _global_
-# Ablation on the angular design (Tab. 6) — 2 rows, one sweep job each.
+# Ablation on the angular design (Tab. 6) — 2 rows x 3 seeds, one sweep job each.
 # paper scale: python train.py -m ablation=angular trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=angular experiment=synthetic
-# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b; seeds: seed=1,2)
 # model.angular=false: BEV cells act as the sectors (objectness per cell, ego queries on BEV tokens).
 defaults:
   - base/full_method   # the paper's full method as the table's base
@@ -15,3 +15,5 @@ hydra:
   sweeper:
     params:
       +rows/angular: none,angular
+      # seeds of every row (mean ± std and paired intervals over them); seed=1: one run per row, as the paper
+      seed: 1,2,3

@@ -1,8 +1,8 @@
 # @package _global_
-# Ablation on backbones and pre-trained weights — 6 rows, one sweep job each.
+# Ablation on backbones and pre-trained weights — 6 rows x 3 seeds, one sweep job each.
 # paper scale: python train.py -m ablation=backbone trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=backbone experiment=synthetic
-# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b; seeds: seed=1,2)
 # Weights from local files <model.backbone.weights_dir>/<name>_<pretrained>.pth (never downloaded);
 # a missing file fails that job and its cell reads 'failed'. pretrained=none trains every stage.
 defaults:
@@ -16,3 +16,5 @@ hydra:
   sweeper:
     params:
       +rows/backbone: r50_none,r50_imagenet,r101_none,r101_imagenet,r101_coco,r101_nuimages
+      # seeds of every row (mean ± std and paired intervals over them); seed=1: one run per row, as the paper
+      seed: 1,2,3

@@ -1,8 +1,8 @@
 # @package _global_
-# Ablation on the direction threshold — 5 rows, one sweep job each.
+# Ablation on the direction threshold — 5 rows x 3 seeds, one sweep job each.
 # paper scale: python train.py -m ablation=delta trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=delta experiment=synthetic
-# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b; seeds: seed=1,2)
 # Direction-label threshold delta in metres.
 defaults:
   - base/full_method   # the paper's full method as the table's base
@@ -15,3 +15,5 @@ hydra:
   sweeper:
     params:
       +rows/delta: delta_0_5,delta_0_8,delta_1_2,delta_1_5,delta_2_0
+      # seeds of every row (mean ± std and paired intervals over them); seed=1: one run per row, as the paper
+      seed: 1,2,3

@@ -1,8 +1,8 @@
 # @package _global_
-# Ablation on direction-aware learning (Tab. 5) — 3 rows, one sweep job each.
+# Ablation on direction-aware learning (Tab. 5) — 3 rows x 3 seeds, one sweep job each.
 # paper scale: python train.py -m ablation=direction trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=direction experiment=synthetic
-# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b; seeds: seed=1,2)
 # none: no rotated views, no consistency; augment: rotations 90/180/270; + consistency loss.
 defaults:
   - base/full_method   # the paper's full method as the table's base
@@ -15,3 +15,5 @@ hydra:
   sweeper:
     params:
       +rows/direction: none,augment,augment_consistency
+      # seeds of every row (mean ± std and paired intervals over them); seed=1: one run per row, as the paper
+      seed: 1,2,3

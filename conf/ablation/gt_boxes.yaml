@@ -1,8 +1,8 @@
 # @package _global_
-# Ablation on 2D object boxes in pretext label generation — 4 rows, one sweep job each.
+# Ablation on 2D object boxes in pretext label generation — 4 rows x 3 seeds, one sweep job each.
 # paper scale: python train.py -m ablation=gt_boxes trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=gt_boxes experiment=synthetic
-# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b; seeds: seed=1,2)
 # Pseudo = the experiment's detector (cached GroundingDINO / simulated); GT = detector=gt2d.
 defaults:
   - base/full_method   # the paper's full method as the table's base
@@ -15,3 +15,5 @@ hydra:
   sweeper:
     params:
       +rows/gt_boxes: r50_pseudo,r50_gt,r101_pseudo,r101_gt
+      # seeds of every row (mean ± std and paired intervals over them); seed=1: one run per row, as the paper
+      seed: 1,2,3

@@ -1,8 +1,8 @@
 # @package _global_
-# Ablation on the partition angle — 6 rows, one sweep job each.
+# Ablation on the partition angle — 6 rows x 3 seeds, one sweep job each.
 # paper scale: python train.py -m ablation=partition_angle trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=partition_angle experiment=synthetic
-# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b; seeds: seed=1,2)
 # theta in degrees (K = 360 / theta); FPS measured by make_tables with the latency benchmark.
 defaults:
   - base/full_method   # the paper's full method as the table's base
@@ -15,3 +15,5 @@ hydra:
   sweeper:
     params:
       +rows/partition_angle: theta_1,theta_2,theta_4,theta_8,theta_15,theta_30
+      # seeds of every row (mean ± std and paired intervals over them); seed=1: one run per row, as the paper
+      seed: 1,2,3

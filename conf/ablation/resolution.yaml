@@ -1,9 +1,9 @@
 # @package _global_
-# Backbones, image sizes and BEV resolutions — 3 rows, one sweep job each.
+# Backbones, image sizes and BEV resolutions — 3 rows x 3 seeds, one sweep job each.
 # paper scale: python train.py -m ablation=resolution trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   none: the rows are the paper's models (renders 640x360 / 1600x900 on the CPU); the command
 #              python train.py -m ablation=resolution experiment=synthetic runs but takes hours per job
-# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b; seeds: seed=1,2)
 # Rows select the paper's models (uad_tiny; uad_base with R50; uad_base): paper scale only.
 defaults:
   - base/full_method   # the paper's full method as the table's base
@@ -16,3 +16,5 @@ hydra:
   sweeper:
     params:
       +rows/resolution: r50_640x360,r50_1600x900,r101_1600x900
+      # seeds of every row (mean ± std and paired intervals over them); seed=1: one run per row, as the paper
+      seed: 1,2,3

@@ -1,8 +1,8 @@
 # @package _global_
-# Ablation on the settings of ROI generation — 6 rows, one sweep job each.
+# Ablation on the settings of ROI generation — 6 rows x 3 seeds, one sweep job each.
 # paper scale: python train.py -m ablation=roi trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes
 # CPU scale:   python train.py -m ablation=roi experiment=synthetic
-# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b)
+# then:        python scripts/make_tables.py <the multirun dir>   (a subset of rows: +rows/<table>=a,b; seeds: seed=1,2)
 # Confidence threshold x prompt words x rule filter of the pretext labeler (labels.*).
 defaults:
   - base/full_method   # the paper's full method as the table's base
@@ -15,3 +15,5 @@ hydra:
   sweeper:
     params:
       +rows/roi: vehicle,vehicle_pedestrian,all_prompts,rule_filter,conf_0_30,conf_0_40
+      # seeds of every row (mean ± std and paired intervals over them); seed=1: one run per row, as the paper
+      seed: 1,2,3

@@ -18,3 +18,8 @@ visualization:
   # log one figure every N validation batches (first batch of each validation epoch included)
   every_n_val_batches: 50
   max_figures_per_epoch: 2
+train_terms:
+  _target_: uad.callbacks.train_terms.TrainTermsSummary
+  # mean of every train/* term over the last N steps (make_tables prints L_drm from it)
+  path: ${paths.output_dir}/train_terms.json
+  last_n: 50

@@ -14,6 +14,10 @@ metrics.json layout (`Evaluation.to_json`; `read_metrics` also reads the older {
     same_input_baseline  name of the baseline reading exactly those keys (`uad.baselines`)
     same_input_row       its row title, null when that baseline was not evaluated
     baselines            {name: {"title", "reads"}} of the evaluated baselines
+
+Beside it, `per_sample.npz` (`uad.metrics.per_sample`): every sample's NoAvg L2 and box collision per
+step for the model ("model") and each baseline (by name), keyed by sample token, so that two runs can
+be compared on the same samples (`scripts/make_tables.py`'s paired differences).
 """
 
 from __future__ import annotations
@@ -39,6 +43,7 @@ class Evaluation:
     non_camera_inputs: tuple[str, ...] = ()
     same_input_baseline: str | None = None
     baselines: dict[str, str] = field(default_factory=dict)  # evaluated baseline name -> row title
+    per_sample: dict | None = None  # uad.metrics.per_sample layout (not part of metrics.json)
 
     @property
     def same_input_row(self) -> str | None:
@@ -110,16 +115,22 @@ def run_evaluation(
     rows = {MODEL_ROW: results["model"], **{titles[n]: results[n] for n in names}}
     config = lit.model.config
     reads = config.non_camera_inputs()
-    return Evaluation(rows, config.input_setting(), reads, same_input_baseline(reads), titles)
+    return Evaluation(
+        rows, config.input_setting(), reads, same_input_baseline(reads), titles, lit.per_sample.get(stage)
+    )
 
 
 @rank_zero_only
 def write_report(evaluation: Evaluation, output_dir: str | Path, title: str, objectness_curves=None) -> str:
-    """metrics.json + tables.md (+ the objectness PR/ROC figure) in output_dir; returns the Markdown."""
+    """metrics.json + per_sample.npz + tables.md (+ the objectness PR/ROC figure) in output_dir;
+    returns the Markdown."""
+    from uad.metrics import per_sample
 
     output_dir = Path(output_dir)
     output_dir.mkdir(parents=True, exist_ok=True)
     (output_dir / "metrics.json").write_text(json.dumps(evaluation.to_json(), indent=2))
+    if evaluation.per_sample is not None:
+        per_sample.save(evaluation.per_sample, output_dir / "per_sample.npz")
     markdown = format_report(evaluation, title)
     (output_dir / "tables.md").write_text(markdown)
     if objectness_curves is not None:

@@ -9,6 +9,7 @@ import torch
 
 from uad.checkpoint import close_finished_epoch
 from uad.metrics.breakdown import FlagBreakdown, flags_of
+from uad.metrics.per_sample import MODEL, PerSampleRecorder
 from uad.optim import param_groups
 
 STAGES = ("val", "test")
@@ -20,7 +21,9 @@ class UADLitModule(L.LightningModule):
 
     Non-visual baselines given to `set_baselines` are scored on the same val/test batches in the same
     pass (no extra rendering); they are not parameters, and training never reads them. After each
-    val/test epoch `results[stage]` holds every row's flat metrics: {"model": ..., baseline name: ...}.
+    val/test epoch `results[stage]` holds every row's flat metrics: {"model": ..., baseline name: ...},
+    and `per_sample[stage]` each sample's NoAvg L2 / collision per step and row, gathered over the
+    DDP ranks (`uad.metrics.per_sample`), for paired comparisons of two runs.
     """
 
     def __init__(
@@ -49,6 +52,8 @@ class UADLitModule(L.LightningModule):
         self.set_baselines({})
         self.results: dict = {}
         self.objectness_curves: dict = {}
+        self.recorders = {stage: PerSampleRecorder() for stage in STAGES}
+        self.per_sample: dict = {}
 
     def set_baselines(self, baselines: dict) -> None:
         """Score these fitted baselines ({name: `uad.baselines.Baseline`}) beside the model on val/test."""
@@ -102,12 +107,16 @@ class UADLitModule(L.LightningModule):
         outputs = self.model(batch)
         braking = flags_of(batch, "braking")  # bool [B], or None for a source without the flag
         self.planning[stage].update(outputs["traj"], batch)
+        recorder = self.recorders[stage]
+        recorder.add_samples(batch)
+        recorder.add(MODEL, outputs["traj"], batch)
         if braking is not None:
             self.braking[stage]["model"].update(outputs["traj"], batch, braking)
         for name, baseline in self.baselines.items():
             # a baseline is handed only the keys it reads, as the model only its inputs
             pred = baseline.predict({k: batch[k] for k in baseline.reads}).to(outputs["traj"])
             self.baseline_planning[stage][name].update(pred, batch)
+            recorder.add(name, pred, batch)
             if braking is not None:
                 self.braking[stage][name].update(pred, batch, braking)
         if "objectness" in outputs and "bev_mask" in batch:
@@ -135,6 +144,8 @@ class UADLitModule(L.LightningModule):
             if metric.update_count:
                 results[row].update(metric.compute())
         self.results[stage] = results
+        self.per_sample[stage] = self.recorders[stage].gather()  # a collective under DDP: every rank
+        self.recorders[stage].reset()
         # the logger gets every model metric and each baseline's headline numbers
         values = {f"{stage}/{k}": v for k, v in results["model"].items()}
         for name in self.baselines:

@@ -3,7 +3,9 @@ the non-visual baselines (`baseline=[...]`, fitted after the fit on the train sp
 reads them).
 
 `train(cfg)` is linear: data, model, callbacks, loggers, trainer, fit, evaluate; it returns
-`(metrics, objects)` so tests can call it in-process.
+`(metrics, objects)` so tests can call it in-process. With `reuse.enabled` (every ablation table) a job
+whose resolved config and seed equal a finished run's takes that run's results instead of training
+(`uad.run_reuse`).
 """
 
 from __future__ import annotations
@@ -16,9 +18,9 @@ from hydra.utils import instantiate
 from lightning.pytorch.utilities import rank_zero_info, rank_zero_only
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-from uad import CONFIG_DIR, ddp_hydra
+from uad import CONFIG_DIR, ddp_hydra, run_reuse
 from uad.checkpoint import config_differences, load_checkpoint, resolve_ckpt_path, run_dir_of
-from uad.evaluation import MODEL_ROW, run_evaluation, write_report
+from uad.evaluation import MODEL_ROW, Evaluation, run_evaluation, write_report
 from uad.instantiate import instantiate_callbacks, instantiate_loggers
 from uad.lit import UADLitModule
 
@@ -33,6 +35,13 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
     if ckpt_path:
         _continue_run(cfg, ckpt_path, model_cfg)
     save_resolved_config(cfg, output_dir)
+    reuse = cfg.get("reuse") or {}
+    key = None
+    if reuse.get("enabled") and run_reuse.is_launching_process():
+        key = run_reuse.fingerprint(cfg, output_dir)
+        twin = None if ckpt_path else run_reuse.find_twin(reuse.index_dir, key, reuse.get("same_code", False))
+        if twin is not None:
+            return _reuse(cfg, twin, output_dir, key)
 
     datamodule = instantiate(cfg.data)
     lit = UADLitModule(
@@ -72,10 +81,20 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
                     {f"eval/same_input_baseline/{k}": same[k] for k in ("noavg/l2_avg", "noavg/col_avg")}
                 )
             objects.update(rows=rows, evaluation=evaluation, evaluated_ckpt=best)
+            if key is not None:
+                run_reuse.record_run(reuse.index_dir, key, output_dir)
     finally:
         _finish_wandb(loggers)
         ddp_hydra.end_job(ddp_env)
     return metrics, objects
+
+
+def _reuse(cfg: DictConfig, twin: Path, output_dir: Path, key: str) -> tuple[dict, dict]:
+    """This job's results are its twin's (same fingerprint): copy them, train nothing."""
+    evaluation = Evaluation.from_json(run_reuse.adopt(twin, output_dir, key))
+    rank_zero_info(f"reusing {twin}: a finished run with this job's resolved config and seed ({key})")
+    metrics = {f"eval/{k}": v for k, v in evaluation.rows[MODEL_ROW].items()}
+    return metrics, {"cfg": cfg, "reused_from": twin, "evaluation": evaluation, "rows": evaluation.rows}
 
 
 def _checkpoint_to_evaluate(trainer: L.Trainer, output_dir: Path) -> str:

@@ -4,3 +4,7 @@
 model:
   augment:
     rotations: [90, 180, 270]
+# the full method is a row of almost every table: a job whose resolved config and seed equal a finished
+# run's takes its results (uad.run_reuse); reuse.enabled=false trains every job
+reuse:
+  enabled: true

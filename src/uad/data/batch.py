@@ -14,7 +14,9 @@ import torch
 MODEL_INPUT_KEYS = ("images", "lidar2img", "ego_motion", "ego_status", "command")
 # training targets derived without 3D manual annotation (trajectory from ego poses, mask from 2D ROIs)
 TARGET_KEYS = ("gt_traj", "gt_traj_mask", "bev_mask", "rois")
-# ground truth that a real deployment would not have: evaluation and visualisation only
+# ground truth that a real deployment would not have: evaluation and visualisation only. One exception,
+# by choice: Tab. 8's row with `model.detection_head.enabled=true` trains its 3D detection head on
+# `gt_boxes_3d` (3D manual labels), so its training batches must carry that key; forward never reads it
 EVAL_ONLY_KEYS = ("occupancy", "drivable_boundary", "gt_boxes_3d", "gt_boxes_2d")
 LIST_KEYS = ("rois", "gt_boxes_3d", "gt_boxes_2d", "meta")
 

@@ -9,7 +9,8 @@
 * `comparison_table`: model minus its same-input baseline, Avg L2 / Avg Col, overall, per command
   and on the braking split.
 * `latex_table`: the booktabs variant of `protocol_table` for the ablation scripts.
-Missing or NaN values print as "-"; a string value prints as is (make_tables.py: "failed", "missing").
+Missing or NaN values print as "-"; a string value prints as is (make_tables.py: "failed", "missing");
+a value with a `std` and `n` > 1 (make_tables.py's mean over seeds) prints as "mean ± std".
 Extra columns (`lead` before the metrics, `trail` after them: {title: one cell per row}) carry an
 ablation's switches and FPS; in `latex_table` their cells are LaTeX source.
 """
@@ -50,12 +51,19 @@ def _columns(rows: Mapping[str, Mapping], protocol: str) -> list[tuple[str, list
     return groups
 
 
-def _fmt(value, digits: int) -> str:
+def _fmt(value, digits: int, tex: bool = False) -> str:
     if isinstance(value, str):
         return value
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "-"
+    std = getattr(value, "std", None)
+    if std is not None and getattr(value, "n", 1) > 1 and not math.isnan(std):
+        sep = r"$\pm$" if tex else " ± "
+        return f"{float(value):.{digits}f}{sep}{std:.{digits}f}"
     return f"{float(value):.{digits}f}"
+
+
+format_cell = _fmt  # one cell of these tables (make_tables.py's extra columns)
 
 
 def protocol_table(
@@ -190,7 +198,7 @@ def latex_table(
     for i, (name, metrics) in enumerate(rows.items()):
         cells = []
         for k in keys:
-            text = _fmt(metrics.get(k), digits)
+            text = _fmt(metrics.get(k), digits, tex=True)
             is_best = (
                 bold_best
                 and _number(metrics.get(k))

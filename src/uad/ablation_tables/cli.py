@@ -1,0 +1,79 @@
+"""`scripts/make_tables.py`: write tables.md and tables.tex for one ablation multirun."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from uad.ablation_tables.claims import claims_table
+from uad.ablation_tables.fps import table_fps
+from uad.ablation_tables.jobs import find_jobs
+from uad.ablation_tables.layout import job_list, paired_table, render
+
+METHOD = (
+    "Cells: mean ± std over the row's seeds (sample std). Paired differences: row minus the reference "
+    "row on the same val samples, matched by (seed, sample token); the estimate is the mean over seeds "
+    "of the mean difference, the 95 % interval a percentile bootstrap that resamples each seed's "
+    "samples with replacement and averages the seeds ({n_boot} replicates, numpy RNG seed {rng_seed}). "
+    "Claims: reproduced / contradicted when the interval lies on the expected / the other side of 0, "
+    "inconclusive when it contains 0."
+)
+
+
+def main(argv: list[str] | None = None, description: str | None = None) -> Path:
+    """Write tables.md and tables.tex, print the Markdown, return the path of tables.md."""
+    parser = argparse.ArgumentParser(
+        description=description or __doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("multirun", type=Path, help="the multirun dir (holds <num>/ job dirs)")
+    parser.add_argument("--out", type=Path, default=None, help="output dir (default: the multirun dir)")
+    parser.add_argument("--fps", choices=("measure", "none"), default="measure")
+    parser.add_argument("--device", default="auto", help="FPS device: auto | cpu | cuda")
+    parser.add_argument("--fps-iters", type=int, default=3)
+    parser.add_argument(
+        "--baseline",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="append every non-visual baseline row (default; --no-baseline leaves them out)",
+    )
+    parser.add_argument("--bootstrap", type=int, default=2000, help="bootstrap replicates of each interval")
+    parser.add_argument("--ci-seed", type=int, default=0, help="seed of the bootstrap's RNG")
+    args = parser.parse_args(argv)
+    if args.bootstrap < 100:
+        raise SystemExit(
+            f"make_tables: --bootstrap {args.bootstrap} is too few replicates for a 95 % interval"
+        )
+    table, jobs = find_jobs(args.multirun)
+    fps = table_fps(jobs, args.device, args.fps_iters) if table.fps and args.fps == "measure" else {}
+    md, tex = render(table, jobs, fps, args.baseline)
+    fps_note = (
+        f"FPS: measured by make_tables.py on {args.device} (batch 1, one frame, random weights)."
+        if fps
+        else "FPS: not measured (-)."
+    )
+    same_note = (
+        "Same-input baseline: the non-visual baseline that reads the run's own non-camera inputs "
+        "(scored on the same samples); a row must beat it with its cameras."
+    )
+    method = METHOD.format(n_boot=args.bootstrap, rng_seed=args.ci_seed)
+    parts = [
+        f"## {table.caption}\n\nmultirun: `{args.multirun}`; NoAvg protocol unless the block says otherwise; "
+        f"L2 in m, collision in %. {same_note} {fps_note if table.fps else ''}\n\n{md}"
+    ]
+    paired = paired_table(table, jobs, args.bootstrap, args.ci_seed)
+    if paired:
+        ref = table.row(table.reference)
+        parts.append(
+            f"### Paired differences against {ref.name} ({ref.key}, the full method)\n\n{method}\n\n{paired}"
+        )
+    claims = claims_table(table, jobs, args.bootstrap, args.ci_seed)
+    if claims:
+        parts.append(f"### The paper's claims\n\n{claims}")
+    parts.append(f"### Jobs\n\n{job_list(table, jobs, args.multirun)}\n")
+    text = "\n".join(parts)
+    out = args.out or args.multirun
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "tables.md").write_text(text)
+    (out / "tables.tex").write_text(tex)
+    print(text)
+    return out / "tables.md"

@@ -1,0 +1,69 @@
+"""Run reuse: which configs are twins, and how a twin's results are taken over (uad.run_reuse)."""
+
+import json
+from pathlib import Path
+
+from train_helpers import compose_cfg
+from uad import run_reuse
+
+
+def _key(*overrides, output_dir="/runs/a"):
+    """The fingerprint of a job composed as the sweep composes it, run dir `output_dir`."""
+    cfg = compose_cfg("train", ["experiment=synthetic", *overrides], Path(output_dir))
+    return run_reuse.fingerprint(cfg, output_dir)
+
+
+def test_the_full_method_of_two_tables_is_one_run_and_a_changed_result_key_is_not():
+    """losses/all and dreaming/both are both the full method at CPU scale: one fingerprint, whatever
+    the run names, output dirs, loggers and progress display; the seed or a result-changing value
+    separate them."""
+    key = _key("ablation=losses", "+rows/losses=all", "seed=1")
+    cosmetic = ["logger=csv", "trainer.enable_progress_bar=false", "run_name=another", "tags=[x]"]
+    assert _key("ablation=dreaming", "+rows/dreaming=both", "seed=1", *cosmetic, output_dir="/b/c") == key
+    # a row that spells out a model default (detection_head.enabled: false) is the same model
+    assert _key("ablation=detection_head", "+rows/detection_head=none", "seed=1") == key
+    assert _key("ablation=losses", "+rows/losses=all", "seed=2") != key
+    assert _key("ablation=losses", "+rows/losses=imi", "seed=1") != key
+    assert _key("ablation=detection_head", "+rows/detection_head=head", "seed=1") != key
+    assert _key("ablation=dreaming", "+rows/dreaming=both", "seed=1", "data.batch_size=4") != key
+
+
+def test_record_find_and_adopt_a_twin(tmp_path):
+    index, source, job = tmp_path / "index", tmp_path / "run", tmp_path / "job"
+    source.mkdir()
+    assert run_reuse.find_twin(index, "k1") is None  # nothing recorded yet
+    (source / "metrics.json").write_text(json.dumps({"rows": {"UAD (ours)": {"noavg/l2_avg": 1.5}}}))
+    (source / "per_sample.npz").write_bytes(b"npz")
+    (source / "train_terms.json").write_text("{}")
+    run_reuse.record_run(index, "k1", source)
+    assert run_reuse.find_twin(index, "k1") == source.resolve() and run_reuse.find_twin(index, "k2") is None
+    record = json.loads((index / "k1.json").read_text())
+    assert (
+        record["commit"] == run_reuse.git_commit()
+        and json.loads((source / "run_key.json").read_text()) == record
+    )
+    report = run_reuse.adopt(source, job, "k1")
+    assert report["rows"]["UAD (ours)"]["noavg/l2_avg"] == 1.5
+    assert sorted(p.name for p in job.iterdir()) == [
+        "metrics.json",
+        "per_sample.npz",
+        "reused.json",
+        "train_terms.json",
+    ]
+    note = json.loads((job / "reused.json").read_text())
+    assert note["source"] == str(source.resolve()) and note["source_commit"] == record["commit"]
+    # same_code: a twin from another commit is not reused; a twin whose files are gone is stale
+    record["commit"] = "0" * 40
+    (index / "k1.json").write_text(json.dumps(record))
+    assert run_reuse.find_twin(index, "k1", same_code=True) is None
+    assert run_reuse.find_twin(index, "k1") == source.resolve()
+    (source / "metrics.json").unlink()
+    assert run_reuse.find_twin(index, "k1") is None
+
+
+def test_only_the_launching_process_looks_for_twins(monkeypatch):
+    monkeypatch.delenv("LOCAL_RANK", raising=False)
+    monkeypatch.delenv("NODE_RANK", raising=False)
+    assert run_reuse.is_launching_process()
+    monkeypatch.setenv("LOCAL_RANK", "1")
+    assert not run_reuse.is_launching_process()
