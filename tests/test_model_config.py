@@ -35,7 +35,11 @@ def test_yaml_configs_match_the_dataclass(name):
     assert {"window", "circular_update"} <= set(d["decoder"])
     assert {"name", "pretrained", "checkpoint", "weights_dir"} <= set(d["backbone"])
     assert d["loss"] == {"spat": 2.0, "drm": 0.1, "imi": 1.0, "dir": 2.0, "cons": 1.0}
-    assert d["augment"]["rotations"] == [90, 180, 270] and d["delta"] == 1.2 and d["use_ego_status"] is False
+    assert d["augment"]["rotations"] == [90, 180, 270] and d["delta"] == 1.2
+    # the paper's rows: uad_base / uad_tiny read ego status through the CAN bus only (default rows); the
+    # CPU model is the diamond setting chosen on val (README "Non-camera inputs")
+    expected_setting = {"uad_base": "paper", "uad_tiny": "paper", "uad_synthetic": "ego"}[name]
+    assert cfg.input_setting() == expected_setting
 
 
 @pytest.mark.parametrize(
