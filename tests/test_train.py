@@ -11,6 +11,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -71,23 +72,23 @@ def test_trainer_and_logger_groups_instantiate(tmp_path, monkeypatch, group, cho
         )
 
 
-def test_scheduler_spans_total_steps_when_the_config_sets_them(tmp_path):
-    """experiment=synthetic lays its cosine over 800 steps and stops at 600 (the lr does not reach 0)."""
-    cfg = compose_cfg("train", ["experiment=synthetic"], tmp_path)
-    assert cfg.scheduler.total_steps == 800 and cfg.trainer.max_steps == 600
-    lit = UADLitModule(
-        model=OmegaConf.to_container(cfg.model, resolve=True),
-        optimizer=instantiate(cfg.optimizer),
-        scheduler=instantiate(cfg.scheduler),
-    )
-    schedule = lit.configure_optimizers()["lr_scheduler"]["scheduler"]
-    factor = schedule.lr_lambdas[0]
-    warmup = cfg.scheduler.warmup_steps
-    expected = 0.5 * (1 + math.cos(math.pi * (600 - warmup) / (800 - warmup)))
-    assert factor(600) == pytest.approx(
-        cfg.scheduler.min_lr_ratio + (1 - cfg.scheduler.min_lr_ratio) * expected
-    )
-    assert 0.16 < factor(600) < 0.18  # the 17 % its comment states
+def test_scheduler_spans_the_fit_or_the_total_steps_the_config_sets(tmp_path):
+    """experiment=synthetic anneals over its whole fit; an explicit total_steps lays the cosine over that."""
+    cfg = compose_cfg("train", ["experiment=synthetic"], tmp_path / "fit")
+    assert cfg.scheduler.total_steps is None and cfg.trainer.max_steps == 600
+    longer = compose_cfg("train", ["experiment=synthetic", "scheduler.total_steps=800"], tmp_path / "set")
+    for config, total in ((cfg, 600), (longer, 800)):
+        lit = UADLitModule(
+            model=OmegaConf.to_container(config.model, resolve=True),
+            optimizer=instantiate(config.optimizer),
+            scheduler=instantiate(config.scheduler),
+        )
+        lit.trainer = SimpleNamespace(estimated_stepping_batches=600)
+        factor = lit.configure_optimizers()["lr_scheduler"]["scheduler"].lr_lambdas[0]
+        warmup, floor = config.scheduler.warmup_steps, config.scheduler.min_lr_ratio
+        expected = 0.5 * (1 + math.cos(math.pi * (600 - warmup) / (total - warmup)))
+        assert factor(600) == pytest.approx(floor + (1 - floor) * expected)
+    assert factor(600) == pytest.approx(0.17, abs=0.01)  # 800: the fit stops at 17 % of the peak
 
 
 def test_bad_config_value_is_named(tmp_path):

@@ -22,6 +22,7 @@ TINY = [
     "model.bev_size=16",
     "model.channels=32",
     "model.backbone.name=mobilenetv3_small_050",
+    "model.backbone.pretrained=none",  # random init: no weight file for the toy trunk
     "model.theta=30",
     "model.encoder.ffn_dim=64",
     "model.perception.ffn_dim=64",
