@@ -74,6 +74,7 @@ sim:                      # uad.closed_loop.runner.ClosedLoopConfig
     timeout_per_metre: 0.4 # s per m of route (leaderboard 1.0)
     timeout_base: 10.0    # s
     max_deviation: 30.0   # m from the route end it
+    far_share: 0.3        # ... and so does this share of the route driven over max_deviation / 2 away
     lane_tolerance: 0.5   # m past the road edge still in lane (CARLA)
     collision_memory: 5.0 # s before the same actor counts again (CARLA)
 tags: []

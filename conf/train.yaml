@@ -27,6 +27,10 @@ seed: 42
 ckpt_path: null
 # evaluate the best checkpoint on the val split after fitting
 evaluate: true
+# then drive it in the synthetic town (uad.closed_loop, docs/closed_loop.md): false | true (the default
+# routes of conf/closed_loop.yaml) | a route set's name; logs closed_loop/* (driving score, route
+# completion, ...). The table with the expert and the baselines: scripts/closed_loop.py ckpt_path=<run dir>
+closed_loop: false
 # non-visual baseline rows scored beside the model (uad.baselines, fitted on the train split's
 # non-camera inputs and trajectories, no images); [] for none. The tables compare the model with the
 # one that reads its own non-camera inputs (ego_motion_mlp, or ego_state_mlp with ego status)

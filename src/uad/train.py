@@ -83,6 +83,12 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
             objects.update(rows=rows, evaluation=evaluation, evaluated_ckpt=best)
             if key is not None:
                 run_reuse.record_run(reuse.index_dir, key, output_dir)
+        if cfg.get("closed_loop") and trainer.is_global_zero:
+            from uad.closed_loop.app import closed_loop_after_fit
+
+            ckpt = objects.get("evaluated_ckpt") or _checkpoint_to_evaluate(trainer, output_dir)
+            routes = cfg.closed_loop  # true: the default route set, or a route set's name
+            metrics.update(closed_loop_after_fit(ckpt, output_dir, loggers, trainer.global_step, routes))
     finally:
         _finish_wandb(loggers)
         ddp_hydra.end_job(ddp_env)

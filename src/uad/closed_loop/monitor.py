@@ -12,9 +12,12 @@ step it happens:
   `lane_tolerance` (off-road: sidewalk, kerb, grass) or, outside junctions, lies left of the road's
   centre line (the opposite lane). The route progress made meanwhile is the `outside` distance; each
   episode is also recorded as an event at its start;
-- ends: no progress of `progress_step` for `blocked_time` (AgentBlockedTest), more than
-  `max_deviation` from the route (InRouteTest), or `timeout_per_metre` x length + `timeout_base`
-  seconds (the leaderboard's route timeout).
+- ends: no progress of `progress_step` for `blocked_time` (AgentBlockedTest); route deviation
+  (InRouteTest): more than `max_deviation` from the route, or more than `far_share` of the route's
+  length progressed while more than half of it away (the town has no walls: without this an agent
+  could cut across a block's grass and still complete a looping route); the route timeout
+  `timeout_per_metre` x length + `timeout_base`. The route is completed within 1 m of its end, with
+  the ego within 10 m of the route (RouteCompletionTest).
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ class ScoreConfig:
     timeout_per_metre: float = 0.4  # s per m of route (leaderboard 1.0 SECONDS_GIVEN_PER_METERS)
     timeout_base: float = 10.0  # s added to every route's timeout
     max_deviation: float = 30.0  # m from the route that end it (leaderboard InRouteTest)
+    far_share: float = 0.3  # share of the route driven over max_deviation / 2 away that ends it (InRouteTest)
     lane_tolerance: float = 0.5  # m past the road edge still in lane (CARLA ALLOWED_OUT_DISTANCE)
     collision_memory: float = 5.0  # s before the same actor counts again (CARLA MAX_ID_TIME)
 
@@ -53,7 +57,7 @@ class RouteMonitor:
         self.config = config or ScoreConfig()
         self.length, self.start = float(length), world.tracker.s
         self.timeout = self.config.timeout_per_metre * self.length + self.config.timeout_base
-        self.progress = self.outside = 0.0
+        self.progress = self.outside = self.far = 0.0
         self.infractions: list[Infraction] = []
         self.last_contact: dict[str, float] = {}
         self.mark, self.mark_time = 0.0, 0.0
@@ -67,6 +71,8 @@ class RouteMonitor:
         cfg, (x, y, _) = self.config, world.ego_pose
         gain = max(min(world.tracker.s - self.start, self.length) - self.progress, 0.0)
         self.progress += gain
+        if world.tracker.distance > 0.5 * cfg.max_deviation:
+            self.far += gain
         reason = self._outside(world)
         if reason:
             self.outside += gain
@@ -82,13 +88,18 @@ class RouteMonitor:
             self.last_contact[key] = time
         if self.progress >= self.mark + cfg.progress_step:
             self.mark, self.mark_time = self.progress, time
-        if self.length - self.progress < 1.0:
+        if self.length - self.progress < 1.0 and world.tracker.distance < 10.0:
             self.end = "completed"
-        elif world.tracker.distance > cfg.max_deviation:
+        elif world.tracker.distance > cfg.max_deviation or self.far > cfg.far_share * self.length:
             self.end = "route_deviation"
             self.infractions.append(
                 Infraction(
-                    "route_deviation", time, x, y, detail=f"{world.tracker.distance:.1f} m from the route"
+                    "route_deviation",
+                    time,
+                    x,
+                    y,
+                    detail=f"{world.tracker.distance:.1f} m from the route, {self.far:.0f} m driven over "
+                    f"{0.5 * cfg.max_deviation:g} m away",
                 )
             )
         elif time - self.mark_time > cfg.blocked_time:

@@ -79,6 +79,18 @@ def torch_threads(count: int):
             torch.set_num_threads(before)
 
 
+def smoothed_status(world, last_tick, interval: float, status: np.ndarray) -> np.ndarray:
+    """Ego status with acceleration and yaw rate over the last planning interval, for the departure
+    share: the controller's 10 Hz throttle / brake alternation makes the one-step values noisy (the
+    open-loop data differentiate the smooth IDM speed), and 3 s of a noisy acceleration is metres."""
+    if last_tick is None:
+        return status
+    speed, yaw = world.ego_speed, world.ego_pose[2]
+    return ego_status(
+        speed, (speed - last_tick[0]) / interval, math.remainder(yaw - last_tick[1], 2 * math.pi) / interval
+    )
+
+
 def to_world(points: np.ndarray, pose: tuple) -> np.ndarray:
     """Planning-frame points [..., 2] of `pose` -> world (inverse of `targets.to_frame`)."""
     a = pose[2] - math.pi / 2
@@ -122,7 +134,7 @@ def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, re
     agent.reset(world if agent.privileged else None)
     monitor = RouteMonitor(world, spec.length, cfg.score)
     situations = route_situations(world, monitor.start, spec.length)
-    step, end = 0, None
+    step, end, last_tick = 0, None, None
     timing["simulation"] += time.perf_counter() - start - timing["render"]
     while end is None:
         now = step * DT
@@ -137,7 +149,8 @@ def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, re
             batch = observer.batch(status, command)
             with torch_threads(cfg.torch_threads):
                 plan = check_plan(agent.plan(batch), agent)
-            statuses.append(status)
+            statuses.append(smoothed_status(world, last_tick, cfg.plan_every * DT, status))
+            last_tick = (world.ego_speed, world.ego_pose[2])
             plans.append(plan)
             t2 = time.perf_counter()
             plan_world, origin, plan_time = to_world(plan, world.ego_pose), world.ego_pose, now

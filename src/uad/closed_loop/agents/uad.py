@@ -14,7 +14,7 @@ import numpy as np
 import torch
 from omegaconf import OmegaConf
 
-from uad.checkpoint import load_checkpoint, run_dir_of
+from uad.checkpoint import load_checkpoint, resolve_ckpt_path, run_dir_of
 from uad.closed_loop.agents.base import Agent
 from uad.data.batch import MODEL_INPUT_KEYS, model_inputs
 
@@ -33,6 +33,7 @@ class UADAgent(Agent):
     def __init__(self, ckpt_path: str, queue_length: int = 2, title: str | None = None):
         from uad.model import UAD
 
+        ckpt_path = resolve_ckpt_path(str(ckpt_path), "logs", "train", "**")  # a run dir -> its last.ckpt
         checkpoint = load_checkpoint(ckpt_path)
         try:
             model_cfg = checkpoint["hyper_parameters"]["model"]
