@@ -288,6 +288,7 @@ def test_seed_sweep_collects_into_mean_std_and_the_next_table_reuses_it(tmp_path
     from uad.metrics import per_sample
 
     common = [*TINY, *SMALLER, "baseline=[mean_trajectory]", f"paths.log_dir={tmp_path / 'logs'}", "seed=1,2"]
+    common.append("model.backbone.pretrained=none")  # TINY's backbone has no packaged weights
     first, second = tmp_path / "losses", tmp_path / "dreaming"
     args = ["train.py", "-m", "ablation=losses", "experiment=synthetic", "+rows/losses=all"]
     proc = run_script([*args, *common, f"hydra.sweep.dir={first}"], cwd=REPO)

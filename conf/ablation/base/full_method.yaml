@@ -1,6 +1,6 @@
 # @package _global_
-# The base of every ablation table: the paper's full method, also at CPU scale (experiment=synthetic
-# turns the direction-aware views off for `make train`). Rows that ablate a part set their own value.
+# The base of every ablation table: the paper's full method at any scale (the direction-aware views on,
+# whatever the experiment says). Rows that ablate a part set their own value.
 model:
   augment:
     rotations: [90, 180, 270]
