@@ -21,6 +21,7 @@ exact command, the table names that test instead of running it twice.
 | `python scripts/benchmark.py mode=latency model=uad_tiny` | test_benchmark_latency_uad_tiny |
 | `python scripts/data_stats.py --split val` | test_data_stats_prints_the_split_statistics |
 | `python scripts/label_quality.py` | test_label_quality_prints_the_table |
+| `python scripts/baseline_budget.py` | test_baseline_budget_prints_the_table |
 
 `test_every_readme_command_has_a_test` fails when the README lists a command this table does not
 name, or when the table names a test that does not exist.
@@ -252,3 +253,14 @@ def test_label_quality_prints_the_table(tmp_path):
     log = ok(run_script(["scripts/label_quality.py", "limit=2", f"hydra.run.dir={tmp_path}"], REPO))
     assert "Label quality, val split, 2 samples, BEV 32x32" in log  # the model's grid (uad_synthetic)
     assert log.count("| gt2d |") == 2 and log.count("| simulated |") == 6
+
+
+@pytest.mark.slow
+def test_baseline_budget_prints_the_table():
+    args = ["--budgets", "5x2,20x4", "--names", "ego_state_mlp", "--scenes", "1,1"]
+    result = run_script(["scripts/baseline_budget.py", *args], REPO)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert (
+        "| Ego-state MLP | 5 x 2 | 10 |" in result.stdout
+        and "| Ego-state MLP | 20 x 4 | 80 |" in result.stdout
+    )

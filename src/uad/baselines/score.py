@@ -8,6 +8,10 @@ occupancy, road boundary, the braking flag), so a split scores in a few minutes 
     from uad.metrics import braking_table, command_table, protocol_tables
     rows = town_rows(split="val", seed=42)   # experiment=synthetic's splits and seed
     print(protocol_tables(rows), command_table(rows), braking_table(rows))
+
+`budget_rows` fits the learned baselines with fewer samples (steps x batch), e.g. the budget a model
+trains with, so "the cameras beat ego state" can also be asked at equal training data
+(`scripts/baseline_budget.py`).
 """
 
 from __future__ import annotations
@@ -53,12 +57,40 @@ def town_rows(
     from uad.data.synthetic import SyntheticTownDataset
 
     baselines = fit_baselines(SyntheticTownDataset("train", **dataset).planning_inputs(), names, seed)
+    return score_rows(baselines, town_batches(split, batch_size, **dataset), protocols)
+
+
+def town_batches(split: str = "val", batch_size: int = 16, **dataset):
+    """Collated batches of a town split's annotations with rasters (no pixels), in sample order."""
+    from uad.data.synthetic import SyntheticTownDataset
+
     evaluated = SyntheticTownDataset(split, **dataset)
-    starts = range(0, len(evaluated), batch_size)
-    batches = (
-        collate(
+    for s in range(0, len(evaluated), batch_size):
+        yield collate(
             [evaluated.annotations(i, rasters=True) for i in range(s, min(s + batch_size, len(evaluated)))]
         )
-        for s in starts
-    )
-    return score_rows(baselines, batches, protocols)
+
+
+def budget_rows(
+    budgets: Iterable[tuple[int, int]],
+    names: Iterable[str] = ("ego_motion_mlp", "ego_state_mlp"),
+    seed: int = 0,
+    split: str = "val",
+    **dataset,
+) -> dict:
+    """{(name, steps, batch): flat metrics}: each learned baseline fitted with `steps` steps of `batch`
+    samples (the default is 3,000 x 256) on the town's train split, scored on `split`."""
+    from uad.data.synthetic import SyntheticTownDataset
+
+    inputs = SyntheticTownDataset("train", **dataset).planning_inputs()
+    batches = list(town_batches(split, **dataset))  # rasters once, shared by every budget
+    fitted = {}
+    for name in names:
+        for steps, batch in budgets:
+            baseline = BASELINES[name]()
+            baseline.steps, baseline.batch_size = int(steps), int(batch)
+            fitted[(name, steps, batch)] = baseline.fit(inputs, seed=seed)
+    rows = {}
+    for key, baseline in fitted.items():
+        rows[key] = score_rows({key[0]: baseline}, batches)[BASELINES[key[0]].title]
+    return rows
