@@ -105,12 +105,14 @@ def to_world(points: np.ndarray, pose: tuple) -> np.ndarray:
 
 
 def check_plan(plan, agent) -> np.ndarray:
+    """The plan as float64 [T, 2], rounded to 1 mm: float noise of the order of CPU kernel choices
+    (1e-6 m) must not change a run (a closed-loop run is chaotic: tiny differences can grow)."""
     plan = np.asarray(plan, dtype=np.float64)
     if plan.ndim != 2 or plan.shape[1] != 2 or len(plan) < 1:
         raise ValueError(f"agent {agent.name!r} returned a plan of shape {plan.shape}, expected [T, 2]")
     if not np.isfinite(plan).all():
         raise ValueError(f"agent {agent.name!r} returned a non-finite plan: {plan.tolist()}")
-    return plan
+    return np.round(plan, 3)
 
 
 def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, recorder=None) -> RouteResult:
