@@ -218,7 +218,8 @@ def test_tiny_losses_sweep_end_to_end(tmp_path):
     """Two jobs of the losses table train, evaluate and come back as rows 1 and 6 of Tab. 3."""
     sweep = tmp_path / "multirun"
     args = ["train.py", "-m", "ablation=losses", "experiment=synthetic", "+rows/losses=imi,all", "seed=1"]
-    proc = run_script([*args, *TINY, *SMALLER, f"hydra.sweep.dir={sweep}"], cwd=REPO)
+    logs = f"paths.log_dir={tmp_path / 'logs'}"  # run reuse looks only at this test's runs
+    proc = run_script([*args, *TINY, *SMALLER, logs, f"hydra.sweep.dir={sweep}"], cwd=REPO)
     assert proc.returncode == 0, proc.stderr[-3000:]
     rows = [yaml.safe_load((sweep / n / ".hydra" / "overrides.yaml").read_text())[0] for n in ("0", "1")]
     assert rows == ["+rows/losses=imi", "+rows/losses=all"]
@@ -231,7 +232,7 @@ def test_tiny_losses_sweep_end_to_end(tmp_path):
     for line in (first, last):
         cells = [c.strip() for c in line.strip("|").split("|")][6:]
         assert len(cells) == 8 + 3 + 1 and all(float(c) >= 0 for c in cells[:8] + cells[9:]), line
-        assert cells[8] == "Ego-motion MLP", line  # the strict synthetic model's same-input baseline
+        assert cells[8] == "Ego-state MLP", line  # the synthetic model's (diamond inputs) same-input baseline
     assert sum("missing" in ln for ln in lines) == 4 + 4  # rows 2-5 in the table and in the job list
     assert (tmp_path / "out" / "tables.tex").is_file()
 
@@ -250,7 +251,10 @@ def test_failed_jobs_do_not_stop_the_sweep(tmp_path):
         "seed=1",
         f"model.backbone.weights_dir={tmp_path}",
     ]
-    proc = run_script([*args, *TINY, *SMALLER, f"hydra.sweep.dir={sweep}"], cwd=REPO)
+    # the rows' own pretrained=imagenet must stand: TINY's random-init override is left out
+    tiny = [o for o in TINY if not o.startswith("model.backbone.pretrained=")]
+    logs = f"paths.log_dir={tmp_path / 'logs'}"
+    proc = run_script([*args, *tiny, *SMALLER, logs, f"hydra.sweep.dir={sweep}"], cwd=REPO)
     assert proc.returncode != 0  # Hydra re-raises the first failure after the last job
     for n in ("0", "1"):
         assert "backbone weights not found" in (sweep / n / "error.txt").read_text()
@@ -288,7 +292,6 @@ def test_seed_sweep_collects_into_mean_std_and_the_next_table_reuses_it(tmp_path
     from uad.metrics import per_sample
 
     common = [*TINY, *SMALLER, "baseline=[mean_trajectory]", f"paths.log_dir={tmp_path / 'logs'}", "seed=1,2"]
-    common.append("model.backbone.pretrained=none")  # TINY's backbone has no packaged weights
     first, second = tmp_path / "losses", tmp_path / "dreaming"
     args = ["train.py", "-m", "ablation=losses", "experiment=synthetic", "+rows/losses=all"]
     proc = run_script([*args, *common, f"hydra.sweep.dir={first}"], cwd=REPO)

@@ -160,12 +160,12 @@ def test_train_writes_checkpoints_config_tables_and_figures(trained_run):
         names = [ln.split("|")[1].strip() for ln in protocol_block.splitlines() if ln.startswith("| ")][1:]
         assert names == ["UAD (ours)", *titles], protocol_block
     comparison = (
-        "UAD vs the baseline with the same non-camera inputs (Ego-motion MLP, reads ego_motion, command)"
+        "UAD vs the baseline with the same non-camera inputs (Ego-state MLP, reads ego_motion, ego_status, command)"
     )
     assert comparison in tables and "| ΔL2 Avg (m) |" in tables and "| ΔCol. Avg (%) |" in tables
     report = json.loads((out / "metrics.json").read_text())
     assert list(report["rows"]) == ["UAD (ours)", *titles]
-    assert report["same_input_baseline"] == "ego_motion_mlp" and report["input_setting"] == "strict"
+    assert report["same_input_baseline"] == "ego_state_mlp" and report["input_setting"] == "ego"
     for row in report["rows"].values():
         assert row["braking/noavg/n"] + row["not_braking/noavg/n"] == row["noavg/n"]
     logged = (out / "csv" / "metrics.csv").read_text().splitlines()[0].split(",")
