@@ -159,9 +159,7 @@ def test_train_writes_checkpoints_config_tables_and_figures(trained_run):
     for protocol_block in tables.split("\n### ")[1:4]:  # the NoAvg, TemAvg and BEV-Planner tables
         names = [ln.split("|")[1].strip() for ln in protocol_block.splitlines() if ln.startswith("| ")][1:]
         assert names == ["UAD (ours)", *titles], protocol_block
-    comparison = (
-        "UAD vs the baseline with the same non-camera inputs (Ego-state MLP, reads ego_motion, ego_status, command)"
-    )
+    comparison = "UAD vs the baseline with the same non-camera inputs (Ego-state MLP, reads ego_motion, ego_status, command)"
     assert comparison in tables and "| ΔL2 Avg (m) |" in tables and "| ΔCol. Avg (%) |" in tables
     report = json.loads((out / "metrics.json").read_text())
     assert list(report["rows"]) == ["UAD (ours)", *titles]
