@@ -29,24 +29,38 @@ class RigDataset:
     """A few samples on the rig: noise images, one GT box per camera; for the pseudo-label script tests."""
 
     def __init__(
-        self, split: str = "val", labeler=None, num_samples: int = 4, height: int = 48, width: int = 80
+        self,
+        split: str = "val",
+        labeler=None,
+        num_samples: int = 4,
+        height: int = 48,
+        width: int = 80,
+        queue_length: int = 1,
+        delay_s: float = 0.0,
     ):
         self.split, self.labeler = split, labeler
         self.num_samples, self.height, self.width = num_samples, height, width
+        self.delay_s = delay_s  # a slow data source, so that a test can kill a job mid-run
 
     def __len__(self) -> int:
         return self.num_samples
 
+    def sample_token(self, index: int) -> str:
+        return f"{self.split}/sample-{index:03d}"
+
     def __getitem__(self, index: int) -> dict:
+        import time
+
         from uad.data.batch import normalize_images
 
+        time.sleep(self.delay_s)
         gen = torch.Generator().manual_seed(index)
         h, w = self.height, self.width
         boxes = torch.tensor([[w * 0.3, h * 0.3, w * 0.6, h * 0.7]]).repeat(6, 1)
         sample = {
             "images": normalize_images(torch.rand(1, 6, 3, h, w, generator=gen)),
             "lidar2img": camera_rig(h, w)[None],
-            "meta": {"token": f"{self.split}/sample-{index:03d}", "image_size": (h, w), "split": self.split},
+            "meta": {"token": self.sample_token(index), "image_size": (h, w), "split": self.split},
             "gt_boxes_2d": {
                 "boxes": boxes,
                 "cam": torch.arange(6),

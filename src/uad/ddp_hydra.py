@@ -3,7 +3,7 @@
 Lightning re-launches `sys.argv` for ranks > 0 with `hydra.run.dir` set to the *run-mode* directory.
 Inside a multirun that is wrong twice: argv still holds `-m` and the whole sweep (each rank would
 start its own sweep), and the run-mode directory is not the job's. Here the child gets exactly the
-job's overrides and the job's output directory, so all ranks of a sweep job share one run dir.
+job's overrides (and config search path) and the job's output directory, so all ranks of a sweep job share one run dir.
 """
 
 from __future__ import annotations
@@ -24,6 +24,8 @@ def hydra_child_command(local_rank: int) -> tuple[Sequence[str], str]:
     else:
         command = [sys.executable, "-m", __main__.__spec__.name]
     command += list(hydra_cfg.overrides.task)
+    # the config search path decides which configs exist at all: the ranks must compose the same tree
+    command += [o for o in hydra_cfg.overrides.hydra if o.startswith("hydra.searchpath=")]
     command += [
         f"hydra.run.dir={hydra_cfg.runtime.output_dir}",
         f"hydra.job.name={hydra_cfg.job.name}_rank{local_rank}",

@@ -5,60 +5,38 @@ Decisions (DESIGN.md §5):
   its score and group label), not the filtered ROIs. The confidence threshold, prompt selection and
   rule filter are applied when the cache is read (by `PretextLabeler`), so the threshold / prompt /
   rule-filter ablations all reuse one detector pass. The version is therefore a hash of the detector
-  name and its full config (`describe()`: weights, prompt words, score floor, ...) plus the cache
-  format; the filters are not part of it because they cannot make an entry stale.
+  name and its full config (`describe()`: weights, prompt words, score floor, dtype, ...) plus the
+  cache format; the filters are not part of it because they cannot make an entry stale.
 - Boxes are stored normalised to [0, 1] of the image width / height the detector saw, so a cache made
   from full-resolution images serves any training resolution.
-- Layout: `<root>/manifest.json` (format, version, detector description) and one file per sample,
-  `<root>/entries/<token>.pt`, holding all cameras of that sample (the `cam` column keys the camera).
-  Each entry is written to a temporary file and moved into place with os.replace, so an interrupted
-  run leaves only complete entries and a re-run skips them.
-- A stale entry (another version) or a corrupt one (unreadable, wrong token, bad fields) raises
-  `RoiCacheError` naming the sample token and the file.
+- Layout (format 2): `<root>/manifest.json` (format, version, detector description) and
+  `<root>/shards/<name>.{pt,json}`, the shards that the ranks of one or several jobs committed
+  (`uad.labels.shards`). A cache is the union of its shards: merging caches is moving shards into one
+  `shards/` folder (`merge_caches` checks them on the way). A sample in two shards, a shard of another
+  version, a truncated or damaged shard are errors naming the shard file.
+- Format 1 (one `entries/<token>.pt` per sample) is refused with the command that converts it.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
-import os
-import re
+import shutil
 from pathlib import Path
 
 import torch
 
-CACHE_FORMAT = 1
-FIELDS = {
-    "boxes": (torch.float32, (4,)),
-    "cam": (torch.long, ()),
-    "score": (torch.float32, ()),
-    "label": (torch.long, ()),
-}
+from uad.labels.shards import FIELDS, RoiCacheError, atomic_write, load_shard, read_manifest, write_shard
 
+__all__ = ["CACHE_FORMAT", "RoiCache", "RoiCacheError", "cache_version", "merge_caches"]
 
-class RoiCacheError(RuntimeError):
-    """A missing, stale or corrupt ROI cache (or entry); the message names the sample and the path."""
+CACHE_FORMAT = 2
 
 
 def cache_version(description: dict) -> str:
     """Version hash of a detector description (name + config) and the cache format."""
     blob = json.dumps({"format": CACHE_FORMAT, "detector": description}, sort_keys=True, default=str)
     return hashlib.sha1(blob.encode()).hexdigest()[:16]
-
-
-def entry_name(token: str) -> str:
-    """File name of a sample token: the token itself when file-safe, else a sanitised form + hash."""
-    token = str(token)
-    if re.fullmatch(r"[A-Za-z0-9_.-]{1,120}", token) and not token.startswith("."):
-        return f"{token}.pt"
-    safe = re.sub(r"[^A-Za-z0-9_.-]", "_", token)[:80].lstrip(".")
-    return f"{safe}-{hashlib.sha1(token.encode()).hexdigest()[:12]}.pt"
-
-
-def atomic_save(obj, path: Path) -> None:
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    torch.save(obj, tmp)
-    os.replace(tmp, path)
 
 
 class RoiCache:
@@ -68,10 +46,17 @@ class RoiCache:
         self.root = Path(root)
         self.version = version
         self.description = description or {}
+        self._index: dict[str, tuple[Path, int]] | None = None  # token -> (shard manifest, position)
+        self.shards: dict[Path, dict] = {}  # manifest path -> manifest
+        self._loaded: dict[Path, dict] = {}  # manifest path -> tensors (memory-mapped)
 
     @property
     def manifest_path(self) -> Path:
         return self.root / "manifest.json"
+
+    @property
+    def shard_dir(self) -> Path:
+        return self.root / "shards"
 
     @classmethod
     def create(cls, root, description: dict) -> RoiCache:
@@ -87,27 +72,23 @@ class RoiCache:
                     f"({description}). Use another cache_dir or delete the old cache."
                 )
             return existing
-        (cache.root / "entries").mkdir(parents=True, exist_ok=True)
+        cache.shard_dir.mkdir(parents=True, exist_ok=True)
         manifest = {"format": CACHE_FORMAT, "version": version, "detector": description}
-        tmp = cache.manifest_path.with_name(f".manifest.json.tmp{os.getpid()}")
-        tmp.write_text(json.dumps(manifest, indent=2, sort_keys=True, default=str))
-        os.replace(tmp, cache.manifest_path)
+        text = json.dumps(manifest, indent=2, sort_keys=True, default=str)
+        atomic_write(cache.manifest_path, lambda tmp: tmp.write_text(text))
         return cache
 
     @classmethod
     def open(cls, root, version: str | None = None) -> RoiCache:
         """Open an existing cache; with `version`, a cache of another version is stale (an error)."""
-        path = Path(root) / "manifest.json"
-        if not path.exists():
+        manifest = read_cache_manifest(Path(root))
+        if manifest.get("format") != CACHE_FORMAT:
             raise RoiCacheError(
-                f"no ROI cache at {Path(root)} (missing {path.name}); write one with "
-                f"`python scripts/pseudo_labels.py cache_dir={root} ...`"
+                f"ROI cache {Path(root)} is format {manifest.get('format')} (one file per sample); this "
+                f"code reads format {CACHE_FORMAT} (shards). Convert it once with `python "
+                f"scripts/pseudo_labels.py merge=[{root}] cache_dir=<new dir>` or re-run the detector"
             )
-        try:
-            manifest = json.loads(path.read_text())
-            found = manifest["version"]
-        except (ValueError, KeyError) as err:
-            raise RoiCacheError(f"corrupt ROI cache manifest {path}: {err}") from err
+        found = manifest["version"]
         if version is not None and found != version:
             raise RoiCacheError(
                 f"stale ROI cache {Path(root)}: it holds version {found}, expected {version}; "
@@ -115,54 +96,51 @@ class RoiCache:
             )
         return cls(root, found, manifest.get("detector"))
 
-    def entry_path(self, token: str) -> Path:
-        return self.root / "entries" / entry_name(token)
+    @property
+    def index(self) -> dict[str, tuple[Path, int]]:
+        if self._index is None:
+            self.refresh()
+        return self._index
+
+    def refresh(self) -> None:
+        """Re-read every shard manifest (each checked: version, size, no sample in two shards)."""
+        index, shards = {}, {}
+        for path in sorted(self.shard_dir.glob("*.json")):
+            manifest = read_manifest(path, self.version)
+            for position, token in enumerate(manifest["samples"]):
+                if token in index:
+                    raise RoiCacheError(
+                        f"ROI cache shard {path} holds sample {token!r}, which shard "
+                        f"{index[token][0].name} holds too; delete one of the two shards (.json and .pt)"
+                    )
+                index[token] = (path, position)
+            shards[path] = manifest
+        self._index, self.shards = index, shards
 
     def has(self, token: str) -> bool:
-        """Whether a complete entry exists; an existing stale or corrupt one raises."""
-        if not self.entry_path(token).exists():
-            return False
-        self.read_normalized(token)
-        return True
+        return str(token) in self.index
 
-    def write(self, token: str, rois: dict, image_size) -> Path:
-        """Store raw ROIs in pixels of an image of `image_size` (H, W), normalised to [0, 1]."""
-        height, width = (float(s) for s in image_size)
-        scale = torch.tensor([width, height, width, height])
-        entry = {
-            "format": CACHE_FORMAT,
-            "version": self.version,
-            "token": str(token),
-            "image_size": [int(height), int(width)],
-            "boxes": (rois["boxes"].detach().cpu().float().reshape(-1, 4) / scale),
-            "cam": rois["cam"].detach().cpu().long(),
-            "score": rois["score"].detach().cpu().float(),
-            "label": rois["label"].detach().cpu().long(),
-        }
-        path = self.entry_path(token)
-        atomic_save(entry, path)
-        return path
+    def write_shard(self, name: str, entries: list[dict], **header) -> dict:
+        """Commit entries (token, image_size, num_cams, normalised ROI columns) as shard `name`."""
+        header = {"version": self.version, "detector": self.description, **header}
+        return write_shard(self.shard_dir, name, entries, header)
+
+    def shard(self, manifest_path: Path) -> dict:
+        if manifest_path not in self._loaded:
+            self._loaded[manifest_path] = load_shard(manifest_path, self.shards[manifest_path])
+        return self._loaded[manifest_path]
 
     def read_normalized(self, token: str) -> dict:
-        path = self.entry_path(token)
-        if not path.exists():
+        token = str(token)
+        if token not in self.index:
             raise RoiCacheError(
-                f"ROI cache {self.root} has no entry for sample {token!r} ({path.name}); "
-                f"run scripts/pseudo_labels.py over this split first"
+                f"ROI cache {self.root} has no entry for sample {token!r} (in none of its "
+                f"{len(self.shards)} shards); run scripts/pseudo_labels.py over this split first"
             )
-        try:
-            entry = torch.load(path, map_location="cpu", weights_only=True)
-        except Exception as err:  # any unpickling failure means the file is damaged
-            raise RoiCacheError(f"corrupt ROI cache entry for sample {token!r} at {path}: {err}") from err
-        problem = check_entry(entry, token)
-        if problem:
-            raise RoiCacheError(f"corrupt ROI cache entry for sample {token!r} at {path}: {problem}")
-        if entry["version"] != self.version:
-            raise RoiCacheError(
-                f"stale ROI cache entry for sample {token!r} at {path}: version {entry['version']} "
-                f"!= cache version {self.version}; re-run scripts/pseudo_labels.py into a fresh cache_dir"
-            )
-        return {k: entry[k] for k in FIELDS}
+        path, position = self.index[token]
+        data = self.shard(path)
+        start, end = int(data["offsets"][position]), int(data["offsets"][position + 1])
+        return {k: data[k][start:end].clone() for k in FIELDS}
 
     def read(self, token: str, image_size) -> dict:
         """ROIs of a sample in pixels of an image of `image_size` (H, W)."""
@@ -172,20 +150,69 @@ class RoiCache:
         return rois
 
 
-def check_entry(entry, token: str) -> str | None:
-    if not isinstance(entry, dict):
-        return f"expected a dict, got {type(entry).__name__}"
-    missing = [k for k in ("version", "token", *FIELDS) if k not in entry]
-    if missing:
-        return f"missing fields {missing}"
-    if entry["token"] != str(token):
-        return f"it belongs to sample {entry['token']!r}"
-    count = None
-    for name, (dtype, trailing) in FIELDS.items():
-        value = entry[name]
-        if not isinstance(value, torch.Tensor) or value.dtype != dtype or tuple(value.shape[1:]) != trailing:
-            return f"field {name!r} is not {dtype} [M, *{trailing}]"
-        count = value.shape[0] if count is None else count
-        if value.shape[0] != count:
-            return f"field {name!r} has {value.shape[0]} rows, others {count}"
-    return None
+def read_cache_manifest(root: Path) -> dict:
+    path = root / "manifest.json"
+    if not path.exists():
+        raise RoiCacheError(
+            f"no ROI cache at {root} (missing {path.name}); write one with "
+            f"`python scripts/pseudo_labels.py cache_dir={root} ...`"
+        )
+    try:
+        manifest = json.loads(path.read_text())
+        manifest["version"]
+    except (ValueError, KeyError, TypeError) as err:
+        raise RoiCacheError(f"corrupt ROI cache manifest {path}: {err}") from err
+    return manifest
+
+
+def merge_caches(sources, dest, shard_size: int = 256) -> RoiCache:
+    """Check every shard of `sources` and copy it into `dest` (shards already there are kept);
+    format-1 caches are converted on the way. All sources must hold one detector version."""
+    manifests = {Path(s): read_cache_manifest(Path(s)) for s in sources}
+    versions = {}
+    for root, manifest in manifests.items():
+        description = manifest.get("detector") or {}
+        versions.setdefault(cache_version(description), []).append(str(root))
+    if len(versions) != 1:
+        raise RoiCacheError(f"cannot merge ROI caches of different detector versions: {versions}")
+    out = RoiCache.create(dest, next(iter(manifests.values())).get("detector") or {})
+    for root, manifest in manifests.items():
+        if manifest.get("format") == 1:
+            _convert_format1(root, out, shard_size)
+            continue
+        source = RoiCache.open(root)
+        source.refresh()
+        for path, shard in source.shards.items():
+            target = out.shard_dir / path.name
+            if target.exists() and json.loads(target.read_text()).get("sha256") == shard["sha256"]:
+                continue
+            clash = [t for t in shard["samples"] if t in out.index]
+            if clash:
+                other = out.index[clash[0]][0]
+                raise RoiCacheError(f"cannot merge shard {path}: sample {clash[0]!r} is already in {other}")
+            source.shard(path)  # checksum and layout, before anything is copied
+            tensor = out.shard_dir / shard["file"]
+            atomic_write(tensor, lambda tmp, p=path, s=shard: shutil.copyfile(p.with_name(s["file"]), tmp))
+            atomic_write(target, lambda tmp, p=path: shutil.copyfile(p, tmp))
+            out.refresh()
+    return out
+
+
+def _convert_format1(root: Path, out: RoiCache, shard_size: int) -> None:
+    """Format 1: `entries/<token>.pt` dicts with token, image_size, normalised ROI columns."""
+    entries = []
+    for path in sorted((root / "entries").glob("*.pt")):
+        try:
+            entry = torch.load(path, map_location="cpu", weights_only=True)
+            fields = {k: entry[k] for k in FIELDS}
+            token = str(entry["token"])
+        except Exception as err:
+            raise RoiCacheError(f"corrupt format-1 ROI cache entry {path}: {err}") from err
+        if not out.has(token):  # format 1 did not record the camera count: the highest camera seen
+            num_cams = int(fields["cam"].max()) + 1 if len(fields["cam"]) else 0
+            entries.append(
+                {"token": token, "image_size": entry["image_size"], "num_cams": num_cams, **fields}
+            )
+    for start in range(0, len(entries), shard_size):
+        out.write_shard(f"format1-{root.name}-{start // shard_size:05d}", entries[start : start + shard_size])
+    out.refresh()

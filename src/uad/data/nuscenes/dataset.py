@@ -125,6 +125,10 @@ class NuScenesDataset(torch.utils.data.Dataset):
     def __len__(self) -> int:
         return len(self.keyframes)
 
+    def sample_token(self, i: int) -> str:
+        """The token of keyframe `i` from the index alone (pseudo-label resume reads no image)."""
+        return self.index["token"][int(self.keyframes[i])].decode()
+
     def planning_inputs(self) -> dict[str, torch.Tensor]:
         """The non-camera inputs and the expert trajectory of every keyframe of the split from the
         index alone (no images): what the non-visual baselines are fitted on (`uad.baselines`).

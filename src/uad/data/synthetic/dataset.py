@@ -155,6 +155,11 @@ class SyntheticTownDataset(Dataset):
             raise IndexError(f"synthetic town {self.split}: index {index} out of range [0, {len(self)})")
         return divmod(int(index), KEYFRAMES)
 
+    def sample_token(self, index: int) -> str:
+        """The token of sample `index` without simulating or rendering it (pseudo-label resume)."""
+        scene_index, frame = self.locate(index)
+        return f"town-{self.split}-{scene_index:04d}-{frame:02d}"
+
     def __getitem__(self, index: int) -> dict:
         with single_thread():
             return self._get(index)
@@ -162,7 +167,7 @@ class SyntheticTownDataset(Dataset):
     def _get(self, index: int) -> dict:
         start = time.perf_counter()
         scene_index, frame = self.locate(index)
-        token = f"town-{self.split}-{scene_index:04d}-{frame:02d}"
+        token = self.sample_token(index)
         raw = self.cache.load(token) if self.cache else None
         if raw is None:
             raw = self._build(scene_index, frame)
