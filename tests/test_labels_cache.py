@@ -91,7 +91,9 @@ def overrides(model: Path, cache_dir: Path, extra: Path, *more) -> list[str]:
         f"detector.model={model}",
         "detector.min_score=0.0",
         "detector.device=cpu",
+        "num_workers=0",
         f"cache_dir={cache_dir}",
+        f"trainer.default_root_dir={cache_dir.parent / 'run'}",  # in-process compose has no hydra run dir
         f"hydra.searchpath=[file://{extra}]",
         *more,
     ]
@@ -158,17 +160,26 @@ def test_grounding_dino_rejects_unknown_prompt_and_missing_weights(tmp_path):
         det.load()
 
 
+def entry(token, boxes, image_size, cam=(3,), score=(0.5,), label=(1,)) -> dict:
+    """A cache entry as the pseudo-labelling job writes it: boxes normalised by the image size."""
+    height, width = image_size
+    return {
+        "token": token,
+        "image_size": image_size,
+        "num_cams": 6,
+        "boxes": torch.tensor(boxes, dtype=torch.float32).reshape(-1, 4) / torch.tensor([width, height] * 2),
+        "cam": torch.tensor(cam),
+        "score": torch.tensor(score),
+        "label": torch.tensor(label),
+    }
+
+
 def test_cache_round_trip_is_normalised_and_errors_name_the_sample(tmp_path):
     cache = RoiCache.create(tmp_path / "c", {"name": "x", "k": 1})
-    rois = {
-        "boxes": torch.tensor([[10.0, 20.0, 40.0, 60.0]]),
-        "cam": torch.tensor([3]),
-        "score": torch.tensor([0.5]),
-        "label": torch.tensor([1]),
-    }
-    cache.write("scene-1/frame 7", rois, (90, 160))
+    cache.write_shard("s0", [entry("scene-1/frame 7", [[10.0, 20.0, 40.0, 60.0]], (90, 160))], split="train")
+    cache.refresh()
     assert cache.has("scene-1/frame 7") and not cache.has("other")
-    half = cache.read("scene-1/frame 7", (45, 80))  # any training resolution
+    half = RoiCache.open(tmp_path / "c").read("scene-1/frame 7", (45, 80))  # any training resolution
     assert half["boxes"].tolist() == [[5.0, 10.0, 20.0, 30.0]] and half["cam"].tolist() == [3]
     with pytest.raises(RoiCacheError, match="holds version .* Use another cache_dir"):
         RoiCache.create(tmp_path / "c", {"name": "x", "k": 2})
@@ -198,16 +209,15 @@ def test_pseudo_labels_script_runs_tiny_gdino_and_resumes(tiny_gdino, tmp_path):
         timeout=300,
     )
     assert first.returncode == 0, first.stderr[-3000:]
-    assert "ROIs / image" in first.stdout
-    entries = sorted(p.name for p in (cache_dir / "entries").glob("*.pt"))
-    assert len(entries) == 2
+    assert "ROIs / image" in first.stdout and "samples/s" in first.stderr
+    assert len(RoiCache.open(cache_dir).index) == 2
 
     script = load_script()
     with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):
         cfg = compose("pseudo_labels", overrides=overrides(tiny_gdino, cache_dir, extra, "batch_size=3"))
     stats = script.run(cfg)
     assert (stats["skipped"], stats["samples"], stats["images"]) == (2, 2, 12)
-    assert len(list((cache_dir / "entries").glob("*.pt"))) == 4
+    assert (stats["in_cache"], stats["split_samples"]) == (4, 4) and len(RoiCache.open(cache_dir).index) == 4
     assert stats["rois"] == 12 * 12  # min_score 0: every query of every image is kept
 
     # the cache serves the labeler at another resolution, filters applied at load
@@ -217,18 +227,12 @@ def test_pseudo_labels_script_runs_tiny_gdino_and_resumes(tiny_gdino, tmp_path):
     labelled = RigDataset(split="train", labeler=labeler)[3]
     assert labelled["rois"]["boxes"].shape == (72, 4) and labelled["bev_mask"].shape == (20, 20)
 
-    # damage one entry, make another stale: a re-run names the sample
-    token = "train/sample-001"
-    path = RoiCache.open(cache_dir).entry_path(token)
-    path.write_bytes(b"not a torch file")
-    with pytest.raises(RoiCacheError, match=f"corrupt ROI cache entry for sample '{token}' at .*{path.name}"):
+    # damage a shard: a re-run names its file (tests/test_pseudo_labels_job.py has every other case)
+    manifest_path, _ = RoiCache.open(cache_dir).index["train/sample-001"]
+    tensor_path = manifest_path.with_suffix(".pt")
+    tensor_path.write_bytes(tensor_path.read_bytes()[:-10])
+    with pytest.raises(RoiCacheError, match=f"truncated or overwritten ROI cache shard .*{tensor_path.name}"):
         script.run(cfg)
-    entry_path = RoiCache.open(cache_dir).entry_path("train/sample-002")
-    entry = torch.load(entry_path, weights_only=True)
-    entry["version"] = "0000"
-    torch.save(entry, entry_path)
-    with pytest.raises(RoiCacheError, match="stale ROI cache entry for sample 'train/sample-002'"):
-        RoiCache.open(cache_dir).read("train/sample-002", (48, 80))
 
 
 @pytest.mark.parametrize("detector", ["gt2d", "simulated", "grounding_dino", "cached"])

@@ -206,7 +206,7 @@ def test_pseudo_labels_grounding_dino_on_the_nuscenes_fixture(nuscenes_root, tin
     toy += ["detector.min_score=0.0", "model.image_size=[90,160]", f"cache_dir={cache}"]
     log = ok(run_script([*args, *toy, f"hydra.run.dir={tmp_path / 'run'}"], REPO))
     assert "ROIs / image" in log
-    assert len(list((cache / "entries").glob("*.pt"))) == 2 and (cache / "manifest.json").is_file()
+    assert len(list((cache / "shards").glob("*.json"))) == 1 and (cache / "manifest.json").is_file()
 
 
 @pytest.mark.slow
