@@ -16,7 +16,7 @@ defaults:
   - override hydra/hydra_logging: none
 
 task_name: benchmark
-mode: latency             # latency | scaling | train | data
+mode: latency             # latency | scaling | train | data | detector
 name: null                # label of the tables; null = the experiment (else model) config choice
 iterations: 5             # timed iterations (train: optimiser steps; data: batches) after warm-up
 warmup: 1                 # untimed iterations first (workers start, caches fill, torch.compile runs)
@@ -31,6 +31,13 @@ sizes:                    # scaling: BEV / image sizes at the model's theta ([] 
   - {bev_size: 100, image_size: [256, 448]}
 workers: [0, 2]           # data: DataLoader worker counts to time
 scenes: [cold]            # data: cold (scenes simulated on demand) and / or warm (all pre-simulated)
+pseudo_labels:            # detector: the pseudo-labelling detector's images/s (docs/pseudo_labels.md)
+  arch: swin-t            # random weights at grounding-dino-tiny's size (swin-t) or the tests' toy (tiny)
+  model: null             # a local GroundingDINO weights dir instead of random weights
+  image_size: [900, 1600] # camera images as the job hands them over (resized again by the processor)
+  cameras: 6              # images per sample
+  batches: [1, 2]         # samples per forward
+  dtypes: [float32, bfloat16] # autocast dtypes (the detector's `dtype`)
 backbone_lr_mult: 0.1     # train: backbone lr ratio, as train.yaml
 seed: 42                  # the data config's shuffling seed reads it, as train.yaml
 out: benchmark.json       # JSON result file (null = none)

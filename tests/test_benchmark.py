@@ -169,3 +169,24 @@ def test_compile_lever_wraps_heavy_modules():
     assert model.backbone._compiled_call_impl is not None
     assert model.bev_encoder._compiled_call_impl is not None
     assert model.decoder._compiled_call_impl is None
+
+
+def test_detector_mode_times_the_pseudo_label_step(tmp_path, capsys):
+    out = tmp_path / "detector.json"
+    args = ["mode=detector", "pseudo_labels.arch=tiny", "pseudo_labels.image_size=[48,80]", f"out={out}"]
+    run(compose_benchmark(*args, "pseudo_labels.cameras=2", "pseudo_labels.batches=[1,2]"))
+    data = load(out)
+    rows = data["rows"]
+    assert [(r["dtype"], r["samples"], r["images"]) for r in rows] == [
+        ("float32", 1, 2),
+        ("float32", 2, 4),
+        ("bfloat16", 1, 2),
+        ("bfloat16", 2, 4),
+    ]
+    for r in rows:
+        assert r["seconds"]["n"] == 2 and r["images_per_s"] == pytest.approx(
+            r["images"] / r["seconds"]["median"]
+        )
+    assert data["gflops_per_image"] > 0 and data["jpeg"]["images_per_s"] > 0
+    assert data["processor_size"] == {"shortest_edge": 48, "longest_edge": 80}
+    assert "| bfloat16 | 2 | 4 |" in capsys.readouterr().out

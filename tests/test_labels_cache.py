@@ -12,13 +12,13 @@ import torch
 from hydra import compose, initialize_config_dir
 from hydra.utils import instantiate
 
+from uad.benchmarks.detector import build_grounding_dino
 from uad.labels import PretextLabeler
 from uad.labels.cache import RoiCache, RoiCacheError, cache_version
 from uad.labels.cached import CachedRois
 from uad.labels.grounding_dino import GroundingDinoRois, build_prompt, token_spans
 
 ROOT = Path(__file__).resolve().parents[1]
-VOCAB = ["[PAD]", "[UNK]", "[CLS]", "[SEP]", "[MASK]", ".", "vehicle", "pedes", "##trian", "barrier", "car"]
 DATA_YAML = """\
 dataset:
   _target_: label_rig.RigDataset
@@ -30,52 +30,8 @@ labeler: ${labels}
 
 @pytest.fixture(scope="module")
 def tiny_gdino(tmp_path_factory) -> Path:
-    from transformers import (
-        BertConfig,
-        BertTokenizer,
-        GroundingDinoConfig,
-        GroundingDinoForObjectDetection,
-        GroundingDinoImageProcessor,
-        GroundingDinoProcessor,
-        SwinConfig,
-    )
-
-    root = tmp_path_factory.mktemp("gdino")
-    (root / "vocab.txt").write_text("\n".join(VOCAB) + "\n")
-    processor = GroundingDinoProcessor(
-        image_processor=GroundingDinoImageProcessor(size={"shortest_edge": 48, "longest_edge": 80}),
-        tokenizer=BertTokenizer(str(root / "vocab.txt")),
-    )
-    swin = SwinConfig(
-        embed_dim=8, depths=[1, 1, 1, 1], num_heads=[1, 1, 1, 1], window_size=4, out_indices=[2, 3, 4]
-    )
-    bert = BertConfig(
-        vocab_size=len(VOCAB),
-        hidden_size=16,
-        num_hidden_layers=1,
-        num_attention_heads=1,
-        intermediate_size=16,
-        max_position_embeddings=32,
-    )
-    config = GroundingDinoConfig(
-        backbone_config=swin,
-        text_config=bert,
-        d_model=32,  # GroupNorm(32, d_model) in the input projection
-        encoder_layers=1,
-        decoder_layers=2,  # the box heads of decoder layers > 0 are tied to layer 0
-        encoder_ffn_dim=32,
-        decoder_ffn_dim=32,
-        encoder_attention_heads=2,  # the text enhancer uses half of them
-        decoder_attention_heads=2,
-        encoder_n_points=1,
-        decoder_n_points=1,
-        num_queries=12,
-        max_text_len=32,
-    )
-    torch.manual_seed(0)
-    GroundingDinoForObjectDetection(config).save_pretrained(root)
-    processor.save_pretrained(root)
-    return root
+    """A GroundingDINO of a few thousand random weights with a word-piece vocab of the prompt words."""
+    return build_grounding_dino(tmp_path_factory.mktemp("gdino"), "tiny")
 
 
 def conf_dir(tmp_path: Path) -> Path:

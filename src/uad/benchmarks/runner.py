@@ -4,6 +4,7 @@
     python scripts/benchmark.py mode=scaling model=uad_tiny sizes=[]
     python scripts/benchmark.py mode=train experiment=synthetic iterations=24
     python scripts/benchmark.py mode=data workers=[0,2]
+    python scripts/benchmark.py mode=detector pseudo_labels.arch=swin-t iterations=2
 
 `run(cfg)` takes the composed config (conf/benchmark.yaml) and returns the JSON-ready result, so
 tests call it in-process.
@@ -20,12 +21,13 @@ from omegaconf import DictConfig, OmegaConf
 
 from uad.benchmarks import report
 from uad.benchmarks.data import time_loader
+from uad.benchmarks.detector import detector_table, detector_throughput
 from uad.benchmarks.inference import latency_entries
 from uad.benchmarks.machine import header, machine_info
 from uad.benchmarks.timing import resolve_device
 from uad.benchmarks.training import train_throughput
 
-MODES = ("latency", "scaling", "train", "data")
+MODES = ("latency", "scaling", "train", "data", "detector")
 # the stages that depend on theta (backbone and BEV encoder do not)
 THETA_STAGES = ("Angular Partition", "Dreaming Decoder", "Planning Head")
 
@@ -120,7 +122,18 @@ def run_data(cfg, model_cfg, device, name) -> tuple[dict, str]:
     return {"rows": rows}, report.data_table(rows, name)
 
 
-RUNNERS = {"latency": run_latency, "scaling": run_scaling, "train": run_train, "data": run_data}
+def run_detector(cfg, model_cfg, device, name) -> tuple[dict, str]:
+    result = detector_throughput(cfg.pseudo_labels, device, cfg.iterations, cfg.warmup)
+    return result, detector_table(result, name)
+
+
+RUNNERS = {
+    "latency": run_latency,
+    "scaling": run_scaling,
+    "train": run_train,
+    "data": run_data,
+    "detector": run_detector,
+}
 
 
 def run(cfg: DictConfig) -> dict:
