@@ -183,7 +183,7 @@ def detector_table(result: dict, name: str) -> str:
         s = row["seconds"]
         lines.append(
             f"| {row['dtype']} | {row['samples']} | {row['images']} | {s['median']:.3f} "
-            f"[{s['p25']:.3f}, {s['p75']:.3f}] | {row['images_per_s']:.2f} |"
+            f"[{s['p25']:.3f}, {s['p75']:.3f}] | {row['images_per_s']:.3g} |"
         )
     jpeg = result["jpeg"]
     lines.append(

@@ -70,6 +70,7 @@ def run(cfg: DictConfig) -> dict:
                 batch_size=int(cfg.batch_size),
                 num_workers=int(cfg.num_workers),
                 collate_fn=collate,
+                pin_memory=trainer.strategy.root_device.type == "cuda",
             )
             rank_zero_info(f"pseudo_labels: {len(todo)} samples to do, {stats['skipped']} already cached")
             trainer.predict(
