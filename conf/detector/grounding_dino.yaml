@@ -8,9 +8,10 @@ prompts: [vehicle, pedestrian, barrier]
 min_score: 0.2
 # at most this many boxes per camera image
 max_detections: 100
-# auto = cuda when available, else cpu
+# auto = cuda when available, else cpu (online use; scripts/pseudo_labels.py follows its trainer's devices)
 device: auto
-# float32 | float16 | bfloat16
-dtype: float32
+# autocast dtype: auto (bfloat16 on a CUDA GPU that has it, else float32) | float32 | bfloat16 | float16;
+# part of the cache version (a bf16 and a float32 pass are two caches)
+dtype: auto
 # never download weights
 local_files_only: true
