@@ -141,7 +141,10 @@ def test_script_composes_experiment_overrides(monkeypatch, capsys):
     monkeypatch.setattr(sys, "argv", ["benchmark.py", "experiment=uad_tiny", "mode=nope", "out=null"])
     with pytest.raises(SystemExit):
         script.main()
-    assert "mode='nope' must be one of ('latency', 'scaling', 'train', 'data', 'detector')" in capsys.readouterr().err
+    assert (
+        "mode='nope' must be one of ('latency', 'scaling', 'train', 'data', 'detector')"
+        in capsys.readouterr().err
+    )
 
 
 def test_bad_inputs():
