@@ -162,10 +162,11 @@ def test_foreign_truncated_corrupt_unknown_and_doubled_shards_name_the_file(tmp_
     ):
         RoiCache.open(cache.root).has("train/sample-000")
     tensor.write_bytes(data[:200] + bytes([data[200] ^ 0xFF]) + data[201:])  # same size, one byte flipped
-    with pytest.raises(
-        RoiCacheError, match=r"corrupt ROI cache shard \S*a\.pt: its sha256 differs from a\.json"
-    ):
+    sha = r"corrupt ROI cache shard \S*a\.pt: its sha256 differs from a\.json"
+    with pytest.raises(RoiCacheError, match=sha + r" \(reading sample 'train/sample-000'\)"):
         RoiCache.open(cache.root).read("train/sample-000", (48, 80))
+    with pytest.raises(RoiCacheError, match=sha):  # a resumed job checks before it skips
+        pending_indices(RigDataset(split="train"), RoiCache.open(cache.root), "train", None)
     tensor.write_bytes(data)
 
     (cache.shard_dir / "z.json").write_text("{not json")

@@ -120,6 +120,13 @@ class RoiCache:
     def has(self, token: str) -> bool:
         return str(token) in self.index
 
+    def verify(self) -> None:
+        """Check every shard's checksum and layout (what a resumed job trusts without reading it)."""
+        if self._index is None:
+            self.refresh()
+        for path, manifest in self.shards.items():
+            load_shard(path, manifest)
+
     def write_shard(self, name: str, entries: list[dict], **header) -> dict:
         """Commit entries (token, image_size, num_cams, normalised ROI columns) as shard `name`."""
         header = {"version": self.version, "detector": self.description, **header}
@@ -138,7 +145,10 @@ class RoiCache:
                 f"{len(self.shards)} shards); run scripts/pseudo_labels.py over this split first"
             )
         path, position = self.index[token]
-        data = self.shard(path)
+        try:
+            data = self.shard(path)
+        except RoiCacheError as err:
+            raise RoiCacheError(f"{err} (reading sample {token!r})") from err
         start, end = int(data["offsets"][position]), int(data["offsets"][position + 1])
         return {k: data[k][start:end].clone() for k in FIELDS}
 

@@ -3,7 +3,8 @@
 Tokens come from `dataset.sample_token(i)` (no image is read), so a resumed job skips finished samples
 without building them, and every rank computes the same list before any rank writes (ranks only write
 after the process group's rendezvous). A shard of this split that names a sample the split does not
-have is an error: it came from another data source or dataset version.
+have is an error: it came from another data source or dataset version. Every shard's checksum is
+checked first: a damaged shard is an error naming it, not a set of samples silently taken as done.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ def pending_indices(dataset, cache: RoiCache, split: str, limit: int | None) -> 
     tokens = split_tokens(dataset)
     known = set(tokens)
     cache.refresh()
+    cache.verify()  # a shard counts as done only if its bytes are the ones its manifest vouches for
     for path, manifest in cache.shards.items():
         if manifest.get("split") != split:
             continue
