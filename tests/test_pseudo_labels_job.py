@@ -201,6 +201,11 @@ def test_merge_joins_the_shards_of_several_jobs_and_converts_format1(tmp_path):
     merged = merge_caches([a.root, b.root], tmp_path / "m")
     assert sorted(merged.index) == ["train/sample-000", "train/sample-001", "train/sample-002"]
     merge_caches([a.root, b.root], tmp_path / "m")  # again: the shards already there are kept
+    with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):  # the script's merge mode
+        cfg = compose(
+            "pseudo_labels", overrides=[f"merge=[{a.root},{b.root}]", f"cache_dir={tmp_path / 'm'}"]
+        )
+    assert run(cfg) == {"cache_dir": str(tmp_path / "m"), "version": a.version, "shards": 2, "samples": 3}
     read = CachedRois(str(tmp_path / "m"))({"meta": {"token": "train/sample-002", "image_size": (96, 160)}})
     assert read["boxes"].tolist() == [pytest.approx([16.0, 9.6, 80.0, 48.0])] and read["cam"].tolist() == [3]
 
