@@ -205,6 +205,7 @@ def merge_caches(sources, dest, shard_size: int = 256) -> RoiCache:
             atomic_write(tensor, lambda tmp, p=path, s=shard: shutil.copyfile(p.with_name(s["file"]), tmp))
             atomic_write(target, lambda tmp, p=path: shutil.copyfile(p, tmp))
             out.refresh()
+    out.refresh()
     return out
 
 
