@@ -101,6 +101,7 @@ def test_two_gloo_processes_write_exactly_the_one_process_cache(tiny_gdino, refe
     assert sum(m["counts"]["samples"] for m in shards) == SAMPLES
     assert_same_cache(cache_dir, reference)
     assert "samples/s" in result.stderr and "ROIs / image" in result.stdout
+    assert "distributed_backend=gloo" in result.stderr and "Starting with 2 processes" in result.stderr
 
 
 @pytest.mark.slow
