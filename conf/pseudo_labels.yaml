@@ -27,6 +27,10 @@ split: train
 cache_dir: ${paths.data_dir}/cache/roi/${hydra:runtime.choices.data}-${hydra:runtime.choices.detector}
 # process only the first N samples of the split (null = all); a later run resumes after them
 limit: null
+# independent jobs (other allocations, other clusters) split the samples: this job takes every
+# `parts`-th sample from index `part`; their caches then merge (merge=[...]) or share one cache_dir
+part: 0
+parts: 1
 # samples per detector forward and device (each brings all its cameras: batch_size * Ncam images)
 batch_size: 2
 # DataLoader workers per device (image decoding and resizing)

@@ -133,6 +133,15 @@ def test_sigkilled_job_resumes_to_the_uninterrupted_cache_and_redoes_no_sample(
     assert_same_cache(cache_dir, reference)
 
 
+def test_two_jobs_splitting_the_split_merge_into_the_one_job_cache(tiny_gdino, reference, tmp_path):
+    for part in (0, 1):
+        args = job_overrides(tiny_gdino, tmp_path / f"part{part}", "parts=2", f"part={part}", "shard_size=2")
+        stats = run_in_process(args)
+        assert (stats["samples"], stats["in_cache"]) == (SAMPLES // 2, SAMPLES // 2)
+    merge_caches([tmp_path / "part0", tmp_path / "part1"], tmp_path / "merged")
+    assert_same_cache(tmp_path / "merged", reference)
+
+
 def make_cache(root: Path, tokens, name: str, description=None, split: str = "train") -> RoiCache:
     cache = RoiCache.create(root, description or {"name": "tiny", "k": 1})
     cache.write_shard(name, [entry(t, [[8.0, 4.8, 40.0, 24.0]], (48, 80)) for t in tokens], split=split)

@@ -26,8 +26,13 @@ def split_tokens(dataset) -> list[str]:
     return [str(lookup(i)) for i in range(len(dataset))]
 
 
-def pending_indices(dataset, cache: RoiCache, split: str, limit: int | None) -> tuple[list[int], list[str]]:
-    """Indices (of the first `limit` samples) not yet in `cache`, and the tokens of the whole split."""
+def pending_indices(
+    dataset, cache: RoiCache, split: str, limit: int | None, part: int = 0, parts: int = 1
+) -> tuple[list[int], list[str]]:
+    """Indices of this job's part (every `parts`-th of the first `limit` samples, from `part`) not yet
+    in `cache`, and the tokens of the whole split."""
+    if not 0 <= int(part) < int(parts):
+        raise ValueError(f"part must be in [0, parts), got part={part}, parts={parts}")
     tokens = split_tokens(dataset)
     known = set(tokens)
     cache.refresh()
@@ -42,7 +47,7 @@ def pending_indices(dataset, cache: RoiCache, split: str, limit: int | None) -> 
                 f"source does not have (first: {unknown[0]!r}); it belongs to another dataset: move it out"
             )
     end = len(tokens) if limit is None else min(int(limit), len(tokens))
-    return [i for i in range(end) if tokens[i] not in cache.index], tokens
+    return [i for i in range(int(part), end, int(parts)) if tokens[i] not in cache.index], tokens
 
 
 def digest(indices: list[int]) -> int:

@@ -59,9 +59,10 @@ def run(cfg: DictConfig) -> dict:
         trainer = instantiate(cfg.trainer, callbacks=[writer])
         detector.device_name = trainer.strategy.root_device.type  # the dtype `auto` resolves for it
         cache = writer.cache = RoiCache.create(cfg.cache_dir, detector.describe())
-        todo, tokens = pending_indices(dataset, cache, cfg.split, cfg.limit)
+        todo, tokens = pending_indices(dataset, cache, cfg.split, cfg.limit, cfg.part, cfg.parts)
         end = len(tokens) if cfg.limit is None else min(int(cfg.limit), len(tokens))
-        stats = {"split": cfg.split, "skipped": end - len(todo), "split_samples": len(tokens)}
+        share = len(range(int(cfg.part), end, int(cfg.parts)))  # this job's samples
+        stats = {"split": cfg.split, "skipped": share - len(todo), "split_samples": len(tokens)}
         per_rank, start = None, time.perf_counter()
         if todo:
             trainer.callbacks.append(Throughput(len(todo), cfg.progress_every_s))
