@@ -250,3 +250,17 @@ def test_merge_joins_the_shards_of_several_jobs_and_converts_format1(tmp_path):
     assert merged.read("train/sample-005", (48, 80))["boxes"].tolist() == [
         pytest.approx([8.0, 4.8, 40.0, 24.0])
     ]
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("detector=simulated", "detector simulated has no batched detect_images: it runs online"),
+        ("trainer.precision=bf16-mixed", r"trainer.precision=bf16-mixed; set detector.dtype instead"),
+    ],
+)
+def test_job_refuses_online_detectors_and_trainer_precision(override, message, tmp_path):
+    with initialize_config_dir(str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("pseudo_labels", overrides=[override, f"cache_dir={tmp_path}"])
+    with pytest.raises(ValueError, match=message):
+        run(cfg)

@@ -48,7 +48,10 @@ def run(cfg: DictConfig) -> dict:
     ddp_env = ddp_hydra.ddp_env_snapshot()
     detector = instantiate(cfg.detector)
     if getattr(detector, "name", None) == "cached" or not callable(getattr(detector, "detect_images", None)):
-        raise ValueError(f"detector {type(detector).__name__} cannot fill an ROI cache; pick a real detector")
+        raise ValueError(
+            f"detector {getattr(detector, 'name', type(detector).__name__)} has no batched detect_images: "
+            f"it runs online, per sample (gt2d, simulated are cheap); the ROI cache is for grounding_dino"
+        )
     # one job name for all ranks (children inherit the environment); with the rank and a counter it
     # makes shard names that never collide, also across jobs writing into one cache
     own_job = JOB_ENV not in os.environ
