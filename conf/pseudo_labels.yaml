@@ -35,7 +35,8 @@ parts: 1
 batch_size: 2
 # DataLoader workers per device (image decoding and resizing)
 num_workers: 2
-# samples per committed shard and rank: what a killed job can lose, and the file count of the cache
+# a rank commits its buffer as a shard once it holds this many samples (whole batches, so maybe a few
+# more): a killed job loses fewer than this per rank, and it sets the file count of the cache
 shard_size: 256
 # seconds between progress lines (samples/s, images/s, ETA)
 progress_every_s: 10
