@@ -51,6 +51,8 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
         backbone_lr_mult=cfg.backbone_lr_mult,
         metrics=OmegaConf.to_container(cfg.metrics, resolve=True),
     )
+    if lit.model.plan_prior is not None and not ckpt_path:  # a resumed run's checkpoint carries it
+        lit.model.fit_plan_prior(datamodule.dataset("train").planning_inputs(), seed=cfg.seed)
     callbacks = instantiate_callbacks(cfg.get("callbacks"))
     loggers = instantiate_loggers(cfg.get("logger"))
     trainer: L.Trainer = instantiate(cfg.trainer, callbacks=callbacks, logger=loggers or False)

@@ -13,11 +13,18 @@ from uad.baselines.features import motion_features
 from uad.baselines.mlp import MLPBaseline
 
 
+def ego_state_features(
+    ego_motion: torch.Tensor, command: torch.Tensor, ego_status: torch.Tensor
+) -> torch.Tensor:
+    """[B, 13]: the ego-motion MLP's 7 features, then the 6 ego-status fields."""
+    motion = motion_features(ego_motion, command)  # (B, 7)
+    return torch.cat([motion, ego_status.to(motion.dtype)], 1)
+
+
 class EgoStateMLPBaseline(MLPBaseline):
     name = "ego_state_mlp"
     title = "Ego-state MLP"
     reads = ("ego_motion", "ego_status", "command")
 
     def features(self, data: dict) -> torch.Tensor:
-        motion = motion_features(data["ego_motion"], data["command"])  # (B, 7)
-        return torch.cat([motion, data["ego_status"].to(motion.dtype)], 1)  # (B, 13)
+        return ego_state_features(data["ego_motion"], data["command"], data["ego_status"])  # (B, 13)

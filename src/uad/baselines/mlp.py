@@ -55,7 +55,7 @@ class MLPBaseline(Baseline):
     def features(self, data: dict) -> torch.Tensor:
         raise NotImplementedError
 
-    def _build(self, num_features: int) -> nn.Sequential:
+    def build_net(self, num_features: int) -> nn.Sequential:
         h = self.hidden
         return nn.Sequential(
             nn.Linear(num_features, h),
@@ -65,7 +65,7 @@ class MLPBaseline(Baseline):
             nn.Linear(h, 2 * self.num_steps),
         )
 
-    def _plan(self, net: nn.Module, z: torch.Tensor) -> torch.Tensor:
+    def plan_of(self, net: nn.Module, z: torch.Tensor) -> torch.Tensor:
         return net(z).view(z.shape[0], self.num_steps, 2).cumsum(1)  # (B, T, 2) waypoints
 
     def fit(self, inputs: dict, seed: int = 0) -> MLPBaseline:
@@ -79,12 +79,12 @@ class MLPBaseline(Baseline):
         z = (x - mean) / std
         with one_thread(), torch.random.fork_rng(devices=[]), torch.enable_grad():
             torch.manual_seed(seed)
-            net = self._build(x.shape[1])
+            net = self.build_net(x.shape[1])
             generator = torch.Generator().manual_seed(seed)
             optimizer = torch.optim.AdamW(net.parameters(), lr=self.lr)
             for _ in range(self.steps):
                 idx = torch.randint(len(z), (self.batch_size,), generator=generator)
-                loss = masked_l1(self._plan(net, z[idx]), gt[idx], mask[idx])
+                loss = masked_l1(self.plan_of(net, z[idx]), gt[idx], mask[idx])
                 optimizer.zero_grad(set_to_none=True)
                 loss.backward()
                 optimizer.step()
@@ -97,7 +97,7 @@ class MLPBaseline(Baseline):
             raise RuntimeError(f"baseline {self.name!r} is not fitted: call fit(inputs) or load_state_dict")
         x = self.features(self.inputs_of(batch)).float()  # (B, F)
         net = self.net.to(x.device)
-        return self._plan(net, (x - self.mean.to(x.device)) / self.std.to(x.device))  # (B, T, 2)
+        return self.plan_of(net, (x - self.mean.to(x.device)) / self.std.to(x.device))  # (B, T, 2)
 
     def state_dict(self) -> dict:
         if self.net is None:
@@ -109,6 +109,6 @@ class MLPBaseline(Baseline):
         for key in ("net", "mean", "std"):
             if key not in state:
                 raise KeyError(f"baseline {self.name!r}: state has no {key!r} (keys: {sorted(state)})")
-        net = self._build(state["mean"].shape[0])
+        net = self.build_net(state["mean"].shape[0])
         net.load_state_dict(state["net"])
         self.net, self.mean, self.std = net.eval(), state["mean"].float(), state["std"].float()

@@ -106,6 +106,15 @@ class DecoderConfig:
 @dataclass
 class PlannerConfig:
     heads: int = 8  # heads of the ego-query cross-attention
+    # non-visual plan prior (`uad.model.plan_prior`): null, or ego_state_mlp = the plan is that frozen
+    # baseline's plan (fitted on the train split at the start of fit) + the head's correction
+    prior: str | None = None
+
+    def __post_init__(self):
+        from uad.model.plan_prior import PRIORS
+
+        if self.prior is not None and self.prior not in PRIORS:
+            raise ValueError(f"model.planner.prior={self.prior!r} must be null or one of {PRIORS}")
 
 
 @dataclass
@@ -236,6 +245,10 @@ class UADConfig:
                 )
         if self.channels % 4:
             raise ValueError(f"model.channels={self.channels} must be divisible by 4 (position encodings)")
+        if self.planner.prior is not None and not self.use_ego_status:
+            raise ValueError(
+                f"model.planner.prior={self.planner.prior!r} reads ego status: it needs model.use_ego_status=true"
+            )
 
     def non_camera_inputs(self) -> tuple[str, ...]:
         """The batch keys besides images and lidar2img that the model reads: `ego_motion` (temporal

@@ -31,6 +31,7 @@ class Planner(nn.Module):
         use_ego_status: bool,
         direction: bool,
         heading_token: bool = False,
+        zero_init: bool = False,
     ):
         super().__init__()
         self.ego_queries = nn.Parameter(torch.randn(steps, channels) * 0.02)
@@ -53,6 +54,9 @@ class Planner(nn.Module):
         self.regression = nn.Sequential(
             nn.Linear(channels, channels), nn.ReLU(inplace=True), nn.Linear(channels, 2)
         )
+        if zero_init:  # a correction to a prior plan starts at zero: training starts from the prior
+            nn.init.zeros_(self.regression[-1].weight)
+            nn.init.zeros_(self.regression[-1].bias)
         self.direction = nn.Linear(channels, 3) if direction else None  # not built when loss.dir = 0
 
     def forward(

@@ -20,7 +20,7 @@ import torch
 from torch import nn
 
 from uad.data.batch import model_inputs
-from uad.geometry import BevGrid
+from uad.geometry import BevGrid, rotate_points
 from uad.model import losses
 from uad.model.angular import AngularPerception, Partition
 from uad.model.backbone import Backbone
@@ -29,6 +29,7 @@ from uad.model.config import UADConfig
 from uad.model.detection_head import DetectionHead
 from uad.model.direction_aware import rotate_ego_status, rotate_features, view_targets
 from uad.model.dreaming_decoder import DreamingDecoder
+from uad.model.plan_prior import EgoStatePrior
 from uad.model.planner import Planner
 
 TERMS = ("spat", "drm", "imi", "dir", "cons")
@@ -53,7 +54,9 @@ class UAD(nn.Module):
             cfg.use_ego_status,
             direction=w.dir > 0,
             heading_token=cfg.augment.heading_token,
+            zero_init=cfg.planner.prior is not None,
         )
+        self.plan_prior = EgoStatePrior(cfg.num_steps) if cfg.planner.prior else None
         self._neighbours = self.sectors.neighbours(cfg.decoder.window)
         # built last, and only when on, so the other parameters initialise as without it
         self.detection = (
@@ -119,20 +122,28 @@ class UAD(nn.Module):
             part["queries"], part["features"], self.sectors.valid, self._neighbours, return_features
         )
 
-    def plan(self, queries, command, ego_status=None, heading=None) -> dict:
+    def fit_plan_prior(self, inputs: dict, seed: int) -> None:
+        """Fit `model.planner.prior` on a split's planning inputs (no-op without a prior)."""
+        if self.plan_prior is not None:
+            self.plan_prior.fit(inputs, seed)
+
+    def plan(self, queries, command, ego_status=None, heading=None, prior=None) -> dict:
         ego = ego_status if self.config.use_ego_status else None
         traj, direction = self.planner(queries, command, ego, heading)
+        if prior is not None:
+            traj = traj + prior.to(traj.dtype)  # (B, T, 2): the prior's plan + the head's correction
         return {"traj": traj, "direction": direction}
 
-    def head(self, bev, command, ego_status=None, heading=None) -> dict:
-        """Everything after F_b; run once per view (heading [B]: the ego's heading in the view, radians)."""
+    def head(self, bev, command, ego_status=None, heading=None, prior=None) -> dict:
+        """Everything after F_b; run once per view (heading [B]: the ego's heading in the view, radians;
+        prior [B, T, 2]: the plan prior in the view's frame, or None)."""
         part = self.partition(bev)
         dec = self.decode(part)
         out = {
             "objectness": part["objectness"],
             "kl": dec["kl"],
             "kl_sum": dec["kl_sum"] if self.config.decoder.free_nats else None,
-            **self.plan(dec["queries"], command, ego_status, heading),
+            **self.plan(dec["queries"], command, ego_status, heading, prior),
         }
         return {k: v for k, v in out.items() if v is not None}
 
@@ -149,11 +160,16 @@ class UAD(nn.Module):
         bev = self.encode_bev(
             self.encode_images(images), x["lidar2img"], x["ego_motion"], hw, x.get("ego_status")
         )
-        out = self.head(bev, x["command"], x.get("ego_status"))
+        prior = None
+        if self.plan_prior is not None:
+            prior = self.plan_prior(x["ego_motion"], x["ego_status"], x["command"])  # (B, T, 2)
+        out = self.head(bev, x["command"], x.get("ego_status"), prior=prior)
         if self.detection is not None:
             out.update(self.detection(bev))
         if self.training:
             out["bev"] = bev
+            if prior is not None:
+                out["prior_traj"] = prior
         return out
 
     def objectness_targets(self, bev_mask: torch.Tensor) -> torch.Tensor:
@@ -174,7 +190,9 @@ class UAD(nn.Module):
             tgt = view_targets(batch, self.sectors, cfg.delta, r, cfg.augment.command)
             ego = rotate_ego_status(batch["ego_status"], r) if cfg.use_ego_status else None
             heading = outputs["traj"].new_full((batch["command"].shape[0],), math.radians(r))
-            out = self.head(rotate_features(outputs["bev"], r), tgt["command"], ego, heading)
+            prior = outputs.get("prior_traj")
+            prior = None if prior is None else rotate_points(prior, math.radians(r))
+            out = self.head(rotate_features(outputs["bev"], r), tgt["command"], ego, heading, prior)
             views.append((r, out, tgt))
         parts = {k: [] for k in TERMS}
         for _, out, tgt in views:

@@ -1,0 +1,104 @@
+"""The ego-state plan prior (`model.planner.prior=ego_state_mlp`): it is the ego-state MLP baseline,
+the model starts from it, rotated views rotate it, it is frozen, and a checkpoint carries it."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import torch
+
+from uad.baselines.ego_state_mlp import EgoStateMLPBaseline
+from uad.geometry import rotate_points
+from uad.model import UAD
+from uad.model.example_batch import example_batch, toy_config
+
+
+def planning_inputs(samples: int = 16) -> dict:
+    """Whole-split planning inputs (no pixels) from the example batch generator."""
+    b = example_batch(batch_size=samples, image_hw=(8, 8), bev_size=20, seed=3)
+    return {k: b[k] for k in ("ego_motion", "ego_status", "command", "gt_traj", "gt_traj_mask")}
+
+
+def prior_config(**overrides) -> dict:
+    return toy_config(use_ego_status=True, planner={"heads": 2, "prior": "ego_state_mlp"}, **overrides)
+
+
+@pytest.fixture(scope="module")
+def fitted():
+    torch.manual_seed(0)
+    model = UAD(prior_config())
+    inputs = planning_inputs()
+    model.fit_plan_prior(inputs, seed=5)
+    return model, inputs
+
+
+def test_prior_is_the_ego_state_mlp_baseline_and_the_model_starts_from_it(fitted):
+    model, inputs = fitted
+    batch = example_batch(batch_size=2, image_hw=(64, 112), bev_size=20, seed=1)
+    baseline = EgoStateMLPBaseline(6).fit(inputs, seed=5).predict(batch)
+    model.eval()
+    with torch.no_grad():
+        traj = model(batch)["traj"]
+    # the head's last layer starts at zero, so the untrained model's plan is the baseline's plan
+    torch.testing.assert_close(traj, baseline, rtol=0, atol=1e-5)
+
+
+def test_rotated_views_rotate_the_prior_and_the_prior_never_trains(fitted):
+    model, _ = fitted
+    model.train()
+    batch = example_batch(batch_size=2, image_hw=(64, 112), bev_size=20, seed=2)
+    out = model(batch)
+    prior = out["prior_traj"]
+    captured = {}
+    original_plan = model.plan
+
+    def spy(queries, command, ego_status=None, heading=None, prior=None):
+        if heading is not None:
+            captured[round(math.degrees(float(heading[0])))] = prior
+        return original_plan(queries, command, ego_status, heading, prior)
+
+    model.plan = spy
+    try:
+        total, _ = model.loss(batch, out)
+    finally:
+        del model.plan
+    assert sorted(captured) == [90, 180, 270]
+    for r, p in captured.items():
+        torch.testing.assert_close(p, rotate_points(prior, math.radians(r)))
+    total.backward()
+    assert all(p.grad is None for p in model.plan_prior.parameters())
+    assert all(not p.requires_grad for p in model.plan_prior.parameters())
+    assert model.plan_prior.training is False
+
+
+def test_checkpoint_carries_the_fitted_prior(fitted):
+    model, _ = fitted
+    restored = UAD(prior_config())
+    assert not bool(restored.plan_prior.fitted)
+    restored.load_state_dict(model.state_dict())
+    assert bool(restored.plan_prior.fitted)
+    torch.testing.assert_close(restored.plan_prior.mean, model.plan_prior.mean)
+
+
+def test_unfitted_prior_and_bad_settings_are_errors():
+    model = UAD(prior_config())
+    batch = example_batch(batch_size=1, image_hw=(64, 112), bev_size=20)
+    with pytest.raises(RuntimeError, match="model.planner.prior=ego_state_mlp is not fitted"):
+        model.eval()(batch)
+    with pytest.raises(ValueError, match="needs model.use_ego_status=true"):
+        UAD(toy_config(use_ego_status=False, planner={"heads": 2, "prior": "ego_state_mlp"}))
+    with pytest.raises(ValueError, match=r"model.planner.prior='kalman' must be null or one of"):
+        UAD(toy_config(use_ego_status=True, planner={"heads": 2, "prior": "kalman"}))
+
+
+def test_prior_does_not_change_the_other_weights_initialisation():
+    torch.manual_seed(0)
+    plain = UAD(toy_config(use_ego_status=True))
+    torch.manual_seed(0)
+    with_prior = UAD(prior_config())
+    prior_keys = {k for k in with_prior.state_dict() if k.startswith("plan_prior.")}
+    for k, v in plain.state_dict().items():
+        if not k.startswith("planner.regression.2."):  # zero-initialised with a prior
+            torch.testing.assert_close(with_prior.state_dict()[k], v, msg=k)
+    assert prior_keys
