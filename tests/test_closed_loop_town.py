@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import torch
 
+from train_helpers import tiny_checkpoint
 from uad.closed_loop import ClosedLoopConfig, run_route
 from uad.closed_loop.agents import Agent, ExpertAgent, UADAgent
 from uad.closed_loop.collision import contacts
@@ -128,26 +129,6 @@ def test_driving_off_the_road_reduces_route_completion():
     )
     assert off.score["ds"] < 80.0
     assert any(i.kind == "outside_route_lanes" and i.detail == "off road" for i in off.infractions)
-
-
-def tiny_checkpoint(path) -> str:
-    """A real (untrained) UAD checkpoint at toy size, saved as training saves it."""
-    from hydra import compose, initialize_config_dir
-    from hydra.core.global_hydra import GlobalHydra
-    from omegaconf import OmegaConf
-
-    from train_helpers import TINY
-    from uad import CONFIG_DIR
-    from uad.lit import UADLitModule
-
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
-        cfg = compose("train", overrides=[o for o in TINY if o.startswith("model.")])
-    model = OmegaConf.to_container(cfg.model, resolve=True)
-    torch.manual_seed(0)
-    lit = UADLitModule(model=model)
-    torch.save({"hyper_parameters": {"model": model}, "state_dict": lit.state_dict()}, path)
-    return str(path)
 
 
 @pytest.mark.slow

@@ -10,7 +10,7 @@ from pathlib import Path
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 from hydra.core.hydra_config import HydraConfig
-from omegaconf import open_dict
+from omegaconf import OmegaConf, open_dict
 
 from uad import CONFIG_DIR
 
@@ -69,3 +69,19 @@ def run_script(args: list[str], cwd: Path, timeout: int = 600, env: dict | None 
 
 # the same toy size for eval.py, which has no callbacks or scheduler
 TINY_EVAL = [o for o in TINY if not o.startswith(("callbacks.", "scheduler."))]
+
+
+def tiny_checkpoint(path) -> str:
+    """A real (untrained) UAD checkpoint at toy size (the model part of TINY), saved as training saves it."""
+    import torch
+
+    from uad.lit import UADLitModule
+
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
+        cfg = compose("train", overrides=[o for o in TINY if o.startswith("model.")])
+    model = OmegaConf.to_container(cfg.model, resolve=True)
+    torch.manual_seed(0)
+    lit = UADLitModule(model=model)
+    torch.save({"hyper_parameters": {"model": model}, "state_dict": lit.state_dict()}, path)
+    return str(path)

@@ -3,7 +3,8 @@
 The checkpoint stores its model config (`hyper_parameters.model`), so the architecture, the image
 size and whether it reads ego status come from the checkpoint, not from the command line. The queue
 length is the data config of the run that trained it (`config_resolved.yaml` next to its
-checkpoints folder) when that file exists, else `queue_length`.
+checkpoints folder) when that file exists, else `queue_length`. `device` is where the model runs (the
+town uses the CPU; the CARLA agent a GPU when it has one).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ def training_queue_length(ckpt_path: str, default: int) -> int:
 class UADAgent(Agent):
     name, title, reads = "uad", "UAD (ours)", MODEL_INPUT_KEYS
 
-    def __init__(self, ckpt_path: str, queue_length: int = 2, title: str | None = None):
+    def __init__(self, ckpt_path: str, queue_length: int = 2, title: str | None = None, device: str = "cpu"):
         from uad.model import UAD
 
         ckpt_path = resolve_ckpt_path(str(ckpt_path), "logs", "train", "**")  # a run dir -> its last.ckpt
@@ -46,6 +47,8 @@ class UADAgent(Agent):
         if not state:
             raise KeyError(f"checkpoint {ckpt_path}: state_dict has no 'model.*' weights")
         self.model.load_state_dict(state)
+        self.device = torch.device(device)
+        self.model.to(self.device)
         size = self.model.config.image_size
         if size is None:
             raise ValueError(
@@ -58,5 +61,5 @@ class UADAgent(Agent):
 
     def plan(self, batch: dict) -> np.ndarray:
         with torch.no_grad():
-            out = self.model(model_inputs(batch))
-        return out["traj"][0].double().numpy()
+            out = self.model({k: v.to(self.device) for k, v in model_inputs(batch).items()})
+        return out["traj"][0].cpu().double().numpy()

@@ -1,0 +1,12 @@
+"""CARLA leaderboard 1.0 (DESIGN.md §11): a UAD checkpoint driving CARLA on the closed-loop parts.
+
+`uad_agent` (the file the leaderboard loads by path; needs the `carla` client package), `base_agent`
+(the stand-in for the leaderboard's base class when the leaderboard is not on the path),
+`agent_config` (what `--agent-config` names), `sensor_rig` (conf/rig/*.yaml as CARLA sensors and as
+`lidar2img`), `gnss` (GPS and compass -> the agent's world frame), `global_plan` (RoadOption -> our
+command), `sensing` (the sensor dict -> the model batch). The planner is the closed-loop `UADAgent`
+and the controller the closed-loop `TrajectoryController`: nothing here plans or controls anew.
+
+Commands for a machine with CARLA and the leaderboard: docs/carla.md. Only `uad_agent` imports
+`carla`; the rest runs without it.
+"""

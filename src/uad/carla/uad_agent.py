@@ -1,0 +1,116 @@
+"""The UAD agent of the CARLA leaderboard 1.0 (loaded by path: `--agent=<this file>`).
+
+`leaderboard_evaluator.py --agent=src/uad/carla/uad_agent.py --agent-config=<ckpt, run dir or YAML>`
+imports this module, calls `get_entry_point()` and builds the class it names with the agent config;
+the base's constructor calls `setup`. With the leaderboard on the path the class subclasses its
+`AutonomousAgent`; without it, the stand-in of `uad.carla.base_agent` (same method names), so that
+the agent is built and stepped in tests on sensor dicts in the leaderboard's format.
+
+Per simulator tick (20 Hz on the leaderboard): the pose from GNSS + compass, the speed from the
+speedometer; every `plan_interval` (0.5 s) the current cameras join the queue, the route command
+comes from the global plan (`uad.carla.global_plan`) and the model plans through the closed-loop
+`UADAgent`; between plans the last plan is held in world coordinates and handed to the one
+closed-loop controller re-expressed in the current frame, with its origin and age, as the town does.
+`ego_status` is speed, acceleration and yaw rate by backward differences over the last 0.1 s (the
+town's 10 Hz step) of the speedometer and the compass.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import carla
+import numpy as np
+import torch
+
+from uad.carla.agent_config import load_agent_config
+from uad.carla.global_plan import RoutePlan
+from uad.carla.sensing import GNSS_ID, IMU_ID, SPEED_ID, SensorBatcher
+from uad.carla.sensor_rig import Rig
+from uad.closed_loop.agents.uad import UADAgent
+from uad.closed_loop.controller import TrajectoryController
+from uad.closed_loop.observation import ego_status
+from uad.closed_loop.runner import check_plan, to_world
+from uad.data.synthetic.targets import to_frame
+from uad.geometry import STRAIGHT
+
+try:
+    from leaderboard.autoagents.autonomous_agent import AutonomousAgent, Track
+except ImportError:  # no leaderboard on the path: the documented stand-in
+    from uad.carla.base_agent import AutonomousAgent, Track
+
+STATUS_WINDOW = 0.1  # s over which acceleration and yaw rate are differenced (the town's step)
+FIRST_DT = 0.05  # s, control period assumed at the first tick (the leaderboard's 20 Hz)
+
+
+def get_entry_point() -> str:
+    return "UADLeaderboardAgent"
+
+
+class UADLeaderboardAgent(AutonomousAgent):
+    def setup(self, path_to_conf_file: str) -> None:
+        self.track = Track.SENSORS
+        self.config = cfg = load_agent_config(path_to_conf_file)
+        self.rig = Rig.load(cfg.rig)
+        device = cfg.device if cfg.device != "auto" else ("cuda" if torch.cuda.is_available() else "cpu")
+        self.planner = UADAgent(cfg.ckpt_path, cfg.queue_length, device=device)
+        self.sensing = SensorBatcher(
+            self.rig, self.planner.image_size, self.planner.queue_length, cfg.lat_ref, cfg.lon_ref
+        )
+        self.controller = TrajectoryController(cfg.controller, cfg.vehicle)
+        self.route: RoutePlan | None = None
+        self.history: deque = deque(maxlen=8)  # (timestamp, speed, yaw) of the last ticks
+        self.plan_world = self.plan_origin = self.plan_time = self.last_time = None
+        self.last_batch, self.last_command = None, None
+
+    def sensors(self) -> list[dict]:
+        """The rig's cameras, and GNSS + IMU at the planning-frame origin, and the speedometer."""
+        mount = self.rig.lidar_mount()
+        return [
+            *self.rig.camera_sensors(),
+            {"type": "sensor.other.imu", "id": IMU_ID, **mount, "sensor_tick": 0.05},
+            {"type": "sensor.other.gnss", "id": GNSS_ID, **mount, "sensor_tick": 0.01},
+            {"type": "sensor.speedometer", "id": SPEED_ID, "reading_frequency": 20},
+        ]
+
+    def set_global_plan(self, global_plan_gps: list, global_plan_world_coord: list) -> None:
+        """The full (not downsampled) GPS route becomes the route the command is read from."""
+        super().set_global_plan(global_plan_gps, global_plan_world_coord)
+        self.route = RoutePlan(global_plan_gps, self.config.lat_ref, self.config.lon_ref)
+
+    def run_step(self, input_data: dict, timestamp: float) -> carla.VehicleControl:
+        timestamp = float(timestamp)
+        pose = self.sensing.pose(input_data)
+        speed = max(self.sensing.speed(input_data), 0.0)  # the agent never reverses
+        self.history.append((timestamp, speed, pose[2]))
+        if self.plan_time is None or timestamp - self.plan_time >= self.config.plan_interval - 1e-6:
+            self.sensing.record(input_data, pose)
+            command = self.route.command(pose[:2]) if self.route is not None else STRAIGHT
+            batch = self.sensing.batch(ego_status(speed, *self.rates()), command)
+            plan = check_plan(self.planner.plan(batch), self.planner)  # (T, 2) planning frame
+            self.plan_world, self.plan_origin, self.plan_time = to_world(plan, pose), pose, timestamp
+            self.last_batch, self.last_command = batch, command
+        dt = FIRST_DT if self.last_time is None else max(timestamp - self.last_time, 1e-3)
+        self.last_time = timestamp
+        control = self.controller.step(
+            to_frame(self.plan_world, pose),
+            speed,
+            dt,
+            timestamp - self.plan_time,
+            to_frame(np.array(self.plan_origin[:2]), pose),
+        ).clipped()
+        return carla.VehicleControl(steer=control.steer, throttle=control.throttle, brake=control.brake)
+
+    def rates(self) -> tuple[float, float]:
+        """(acceleration m/s^2, yaw rate rad/s) between now and the tick STATUS_WINDOW before."""
+        now_t, now_v, now_yaw = self.history[-1]
+        older = [h for h in self.history if h[0] <= now_t - STATUS_WINDOW + 1e-6]
+        if not older:
+            return 0.0, 0.0
+        t, v, yaw = older[-1]
+        return (now_v - v) / (now_t - t), float(np.remainder(now_yaw - yaw + np.pi, 2 * np.pi) - np.pi) / (
+            now_t - t
+        )
+
+    def destroy(self) -> None:
+        self.planner = self.sensing = None
