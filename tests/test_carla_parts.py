@@ -1,0 +1,187 @@
+"""The CARLA agent's parts that need no simulator and no `carla` package: the rig as sensors and as
+lidar2img, GPS and compass -> the ego frame, RoadOption -> command, the agent config file."""
+
+import math
+from enum import IntEnum
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from uad import CONFIG_DIR
+from uad.carla.agent_config import CarlaAgentConfig, load_agent_config
+from uad.carla.global_plan import RoutePlan, road_option_command
+from uad.carla.gnss import compass_to_yaw, gps_to_xy
+from uad.carla.sensor_rig import Rig
+from uad.data.synthetic.targets import to_frame
+
+EARTH_RADIUS = 6378137.0
+
+
+class RoadOption(IntEnum):
+    """The values of CARLA's agents.navigation.local_planner.RoadOption (what the leaderboard passes)."""
+
+    VOID = -1
+    LEFT = 1
+    RIGHT = 2
+    STRAIGHT = 3
+    LANEFOLLOW = 4
+    CHANGELANELEFT = 5
+    CHANGELANERIGHT = 6
+
+
+def carla_to_gps(x: float, y: float, lat_ref: float = 0.0, lon_ref: float = 0.0) -> dict:
+    """What CARLA's GNSS reads at map location (x, y) (left-handed, y south): Mercator around the
+    geo-reference, written forward here (the agent inverts it)."""
+    scale = math.cos(math.radians(lat_ref))
+    mx = scale * math.radians(lon_ref) * EARTH_RADIUS + x
+    my = scale * EARTH_RADIUS * math.log(math.tan(math.radians(90.0 + lat_ref) / 2)) - y
+    lon = math.degrees(mx / (EARTH_RADIUS * scale))
+    lat = math.degrees(2 * math.atan(math.exp(my / (EARTH_RADIUS * scale)))) - 90.0
+    return {"lat": lat, "lon": lon, "z": 0.0}
+
+
+def carla_compass(yaw_deg: float) -> float:
+    """CARLA's compass (rad, clockwise from north = CARLA -y) of a car with CARLA yaw (deg, clockwise from +x)."""
+    return math.radians(yaw_deg + 90.0) % (2 * math.pi)
+
+
+def test_road_option_mapping_is_the_documented_table():
+    expected = {
+        RoadOption.VOID: 2,
+        RoadOption.LEFT: 1,
+        RoadOption.RIGHT: 0,
+        RoadOption.STRAIGHT: 2,
+        RoadOption.LANEFOLLOW: 2,
+        RoadOption.CHANGELANELEFT: 1,
+        RoadOption.CHANGELANERIGHT: 0,
+    }
+    for option, command in expected.items():
+        assert road_option_command(option) == command, option  # the enum member
+        assert road_option_command(option.name) == command  # its name
+        assert road_option_command(int(option.value)) == command  # its value
+    with pytest.raises(ValueError, match="unknown RoadOption value 7"):
+        road_option_command(7)
+    with pytest.raises(ValueError, match="unknown RoadOption 'UTURN'"):
+        road_option_command("UTURN")
+
+
+def test_gps_to_ego_frame_on_hand_built_cases():
+    # one degree of longitude at the equator is 2 pi R / 360 metres east; 1e-4 deg of latitude ~11.13 m north
+    assert gps_to_xy(0.0, 1.0) == pytest.approx([2 * math.pi * EARTH_RADIUS / 360, 0.0], abs=1e-6)
+    assert gps_to_xy(1e-4, 0.0) == pytest.approx([0.0, 11.132], abs=1e-3)
+    # CARLA map locations -> GPS -> world: east = CARLA x, north = -CARLA y, to the millimetre
+    for x, y in [(0.0, 0.0), (100.0, 50.0), (-250.5, -180.25)]:
+        gps = carla_to_gps(x, y)
+        assert gps_to_xy(gps["lat"], gps["lon"]) == pytest.approx([x, -y], abs=1e-3)
+    gps = carla_to_gps(30.0, -40.0, lat_ref=48.99, lon_ref=8.0)  # a geo-referenced map
+    assert gps_to_xy(gps["lat"], gps["lon"], 48.99, 8.0) == pytest.approx([30.0, 40.0], abs=1e-3)
+    # compass: north 0, east pi/2 (clockwise) -> yaw counter-clockwise from east
+    assert compass_to_yaw(0.0) == pytest.approx(math.pi / 2)
+    assert compass_to_yaw(math.pi / 2) == pytest.approx(0.0)
+    assert compass_to_yaw(math.pi) == pytest.approx(-math.pi / 2)
+    assert compass_to_yaw(carla_compass(-90.0)) == pytest.approx(math.pi / 2)  # CARLA yaw -90 faces north
+    # the car at CARLA (100, 50); route points 10 m north (CARLA y 40) and 10 m east (CARLA x 110)
+    car = gps_to_xy(*[carla_to_gps(100.0, 50.0)[k] for k in ("lat", "lon")])
+    north = gps_to_xy(*[carla_to_gps(100.0, 40.0)[k] for k in ("lat", "lon")])
+    east = gps_to_xy(*[carla_to_gps(110.0, 50.0)[k] for k in ("lat", "lon")])
+    facing_north = (*car, compass_to_yaw(carla_compass(-90.0)))
+    facing_east = (*car, compass_to_yaw(carla_compass(0.0)))
+    assert to_frame(north, facing_north) == pytest.approx([0.0, 10.0], abs=1e-3)  # ahead
+    assert to_frame(east, facing_north) == pytest.approx([10.0, 0.0], abs=1e-3)  # right
+    assert to_frame(north, facing_east) == pytest.approx([-10.0, 0.0], abs=1e-3)  # left
+    assert to_frame(east, facing_east) == pytest.approx([0.0, 10.0], abs=1e-3)  # ahead
+
+
+def left_turn_plan():
+    """A dense leaderboard-style plan (1 m apart) in CARLA coordinates: 60 m north (LANEFOLLOW), a
+    left quarter circle of radius 10 m (LEFT, 16 points), then 40 m west (LANEFOLLOW)."""
+    points = [(0.0, -float(i), RoadOption.LANEFOLLOW) for i in range(60)]  # north = CARLA -y
+    for k in range(16):
+        a = math.radians(6.0 * k)  # centre at (-10, -60): from (0, -60) turning left to (-10, -70)
+        points.append((-10.0 + 10.0 * math.cos(a), -60.0 - 10.0 * math.sin(a), RoadOption.LEFT))
+    points += [(-10.0 - float(i), -70.0, RoadOption.LANEFOLLOW) for i in range(1, 41)]
+    return [(carla_to_gps(x, y), option) for x, y, option in points]
+
+
+def test_route_command_announces_the_manoeuvre_within_the_lookahead():
+    plan = RoutePlan(left_turn_plan())
+    ((start, end, kind),) = plan.turns
+    assert (
+        kind == "left" and start == pytest.approx(60.0, abs=1e-3) and end == pytest.approx(60 + 15.7, abs=0.1)
+    )
+    # the car drives the route (world x east, y north); command at each position, in order
+    drive = {
+        (0.0, 10.0): 2,
+        (0.0, 49.0): 2,
+        (0.0, 51.0): 1,
+        (0.0, 59.0): 1,
+        (-2.9, 69.5): 1,
+        (-12.0, 70.0): 2,
+    }
+    assert [plan.command(xy) for xy in drive] == list(drive.values())
+    # route points in the car's frame: at the start facing north, the turn's end is ahead-left
+    ego = plan.in_ego_frame((0.0, 0.0, math.pi / 2))
+    assert ego[75] == pytest.approx([-10.0, 70.0], abs=1e-3)  # the turn's last point
+    lane_change = [(carla_to_gps(0.0, -float(i)), RoadOption.LANEFOLLOW) for i in range(20)] + [
+        (carla_to_gps(3.5 * (i + 1) / 10, -20.0 - i), RoadOption.CHANGELANERIGHT) for i in range(10)
+    ]
+    assert RoutePlan(lane_change).command((0.0, 12.0)) == 0  # right, 8 m before the change
+
+
+def test_rig_as_sensors_and_lidar2img_from_the_config_file():
+    rig = Rig.load("stp3")
+    raw = yaml.safe_load((Path(CONFIG_DIR) / "rig" / "stp3.yaml").read_text())
+    assert rig.names == [c["name"] for c in raw["cameras"]]
+    k = rig.lidar2img((64, 112))  # (4, 4, 4)
+    front, left, right, back = (
+        rig.names.index(n) for n in ("CAM_FRONT", "CAM_FRONT_LEFT", "CAM_FRONT_RIGHT", "CAM_BACK")
+    )
+
+    def pixel(cam, xyz):
+        u, v, depth, _ = k[cam] @ np.array([*xyz, 1.0])
+        return u / depth, v / depth, depth
+
+    u, v, depth = pixel(front, (0.0, 20.0, -2.5))  # on the ground 20 m ahead (the LiDAR is 2.5 m up)
+    fy = (400 / math.tan(math.radians(50.0))) * 64 / 600  # native focal, scaled to the resized height
+    assert u == pytest.approx(56.0) and depth == pytest.approx(20.0)  # the centre column
+    assert v == pytest.approx(32.0 + fy * 2.3 / 20.0)  # the camera is 2.3 m above the ground
+    a = math.radians(60.0)
+    assert pixel(left, (-20 * math.sin(a), 20 * math.cos(a) + 0.0, 0.0))[0] == pytest.approx(56.0)
+    assert pixel(right, (20 * math.sin(a), 20 * math.cos(a), 0.0))[0] == pytest.approx(56.0)
+    assert pixel(back, (0.0, -20.0, 0.0))[0] == pytest.approx(56.0)
+    assert pixel(back, (0.0, 20.0, 0.0))[2] < 0  # the front point is behind CAM_BACK
+    # the horizontal FOV edge: 50 degrees off the axis lands on the image border
+    b = math.radians(50.0)
+    assert pixel(front, (20 * math.tan(b), 20.0, 0.0))[0] == pytest.approx(112.0)
+    with pytest.raises(FileNotFoundError, match=r"rig 'nope'.*named rigs: \['nuscenes', 'stp3'\]"):
+        Rig.load("nope")
+
+
+def test_agent_config_file_is_the_code_default_and_bad_files_name_the_problem(tmp_path):
+    shipped = yaml.safe_load((Path(CONFIG_DIR) / "carla_agent.yaml").read_text())
+    default = CarlaAgentConfig()
+    for key, value in shipped.items():
+        if key == "ckpt_path":
+            assert value == "???"
+        elif key == "vehicle":
+            for name, v in value.items():
+                assert getattr(default.vehicle, name) == pytest.approx(v, abs=1e-4), name
+        elif key == "controller":
+            assert value == {}
+        else:
+            assert getattr(default, key) == value, key
+    with pytest.raises(ValueError, match="carla_agent.yaml: ckpt_path is required"):
+        load_agent_config(str(Path(CONFIG_DIR) / "carla_agent.yaml"))
+    missing = tmp_path / "agent.yaml"
+    missing.write_text("ckpt_path: runs/none.ckpt\n")
+    with pytest.raises(
+        FileNotFoundError, match=f"{missing}.*{tmp_path / 'runs' / 'none.ckpt'}: no such checkpoint"
+    ):
+        load_agent_config(str(missing))
+    missing.write_text("ckpt_path: x.ckpt\nvehicle: {wheel_base: 2.0}\n")
+    with pytest.raises(ValueError, match=r"unknown key\(s\) vehicle.\['wheel_base'\]"):
+        load_agent_config(str(missing))
+    with pytest.raises(FileNotFoundError, match=f"{tmp_path}: directory has no checkpoints/last.ckpt"):
+        load_agent_config(str(tmp_path))
