@@ -30,9 +30,7 @@ def test_rotated_view_command_is_rederived_or_kept():
     # rotated by 90 degrees the straight drive goes to -x: the UniAD rule calls it LEFT
     assert rederived["command"].tolist() == [1, 1] and kept["command"].tolist() == [2, 2]
     expected = rotate_points(b["gt_traj"], math.radians(90.0))
-    assert torch.allclose(kept["gt_traj"], expected) and torch.equal(
-        kept["direction"], rederived["direction"]
-    )
+    assert torch.allclose(kept["gt_traj"], expected) and torch.equal(kept["direction"], rederived["direction"])
     with pytest.raises(ValueError, match="model.augment.command='turn'"):
         make(command="turn")
 
