@@ -2,6 +2,8 @@
 lidar2img, GPS and compass -> the ego frame, RoadOption -> command, the agent config file."""
 
 import math
+import os
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -9,6 +11,7 @@ import pytest
 import yaml
 
 from carla_helpers import EARTH_RADIUS, RoadOption, carla_compass, carla_to_gps, left_turn_plan
+from train_helpers import REPO
 from uad import CONFIG_DIR
 from uad.carla.agent_config import CarlaAgentConfig, load_agent_config
 from uad.carla.global_plan import RoutePlan, road_option_command
@@ -144,3 +147,50 @@ def test_agent_config_file_is_the_code_default_and_bad_files_name_the_problem(tm
         load_agent_config(str(missing))
     with pytest.raises(FileNotFoundError, match=f"{tmp_path}: directory has no checkpoints/last.ckpt"):
         load_agent_config(str(tmp_path))
+
+
+def test_town05_script_checks_its_setup_and_builds_the_leaderboard_command(tmp_path):
+    """scripts/carla_town05.sh without a CARLA machine: each missing piece is named; with the folders in
+    place and PYTHON=echo it prints the leaderboard_evaluator.py command it would run (a dry run)."""
+    script = str(REPO / "scripts" / "carla_town05.sh")
+    base = {
+        k: v
+        for k, v in os.environ.items()
+        if k not in ("CARLA_ROOT", "LEADERBOARD_ROOT", "SCENARIO_RUNNER_ROOT")
+    }
+
+    def run(*args, **env):
+        return subprocess.run(["bash", script, *args], env={**base, **env}, capture_output=True, text=True)
+
+    proc = run("run_dir", "short")
+    assert proc.returncode == 2 and "CARLA_ROOT is not set" in proc.stderr
+    roots = {k: str(tmp_path / k.lower()) for k in ("CARLA_ROOT", "LEADERBOARD_ROOT", "SCENARIO_RUNNER_ROOT")}
+    proc = run("run_dir", "medium", **roots)
+    assert proc.returncode == 2 and "must be short or long, got 'medium'" in proc.stderr
+    leaderboard = tmp_path / "leaderboard_root" / "leaderboard"
+    proc = run("run_dir", "long", **roots)
+    assert proc.returncode == 2 and f"no file {leaderboard / 'leaderboard_evaluator.py'}" in proc.stderr
+    (leaderboard / "data" / "evaluation_routes").mkdir(parents=True)
+    (leaderboard / "data" / "scenarios").mkdir(parents=True)
+    for name in ("leaderboard_evaluator.py", "data/evaluation_routes/routes_town05_long.xml"):
+        (leaderboard / name).write_text("")
+    proc = run("run_dir", "long", **roots)
+    assert (
+        proc.returncode == 2
+        and f"no file {leaderboard / 'data/scenarios/town05_all_scenarios.json'}" in proc.stderr
+    )
+    (leaderboard / "data" / "scenarios" / "town05_all_scenarios.json").write_text("")
+    proc = run("run_dir", "long", "--repetitions=2", PYTHON="echo", RESULTS=str(tmp_path / "r.json"), **roots)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.split() == [
+        str(leaderboard / "leaderboard_evaluator.py"),
+        f"--routes={leaderboard / 'data/evaluation_routes/routes_town05_long.xml'}",
+        f"--scenarios={leaderboard / 'data/scenarios/town05_all_scenarios.json'}",
+        "--track=SENSORS",
+        f"--agent={REPO / 'src/uad/carla/uad_agent.py'}",
+        "--agent-config=run_dir",
+        f"--checkpoint={tmp_path / 'r.json'}",
+        "--port=2000",
+        "--trafficManagerPort=8000",
+        "--repetitions=2",
+    ]
