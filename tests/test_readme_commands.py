@@ -5,7 +5,9 @@ Hydra overrides or flags only (tiny scene counts, `limit=`, few `iterations`, ou
 checks the exit code and what the command is for: the files it writes and the table it prints. The
 nuScenes commands run on the fixture the tests write (tests/nuscenes_fixture.py), the GroundingDINO
 command on the tiny GroundingDINO of tests/test_labels_cache.py. Where another module already runs the
-exact command, the table names that test instead of running it twice.
+exact command, the table names that test instead of running it twice. The CARLA command needs a CARLA
+server: its tests check the script's setup checks and the evaluator command it builds (a dry run), and
+load the agent file by path as the evaluator does.
 
 | README command | test |
 |---|---|
@@ -22,6 +24,7 @@ exact command, the table names that test instead of running it twice.
 | `python scripts/data_stats.py --split val` | test_data_stats_prints_the_split_statistics |
 | `python scripts/label_quality.py` | test_label_quality_prints_the_table |
 | `python scripts/baseline_budget.py` | test_baseline_budget_prints_the_table |
+| `scripts/carla_town05.sh <ckpt or run dir> short` | tests/test_carla_parts.py::test_town05_script_checks_its_setup_and_builds_the_leaderboard_command, tests/test_carla_agent.py::test_the_leaderboard_loads_the_agent_file_by_path |
 
 `test_every_readme_command_has_a_test` fails when the README lists a command this table does not
 name, or when the table names a test that does not exist.
