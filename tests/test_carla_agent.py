@@ -236,3 +236,27 @@ def test_the_held_plan_steers_the_car_back_onto_it_in_the_world_frame(ckpt):
     agent.planner = FixedPlan([(0.5 * (k + 1) ** 2, 3.0 * (k + 1)) for k in range(6)])
     turn = agent.run_step(sensor_dict(agent, 11, 5.0, 0.0, -90.0, 5.0, images), 0.55)
     assert agent.plan_time == pytest.approx(0.55) and turn.steer > 0.05
+
+
+def test_ego_status_differences_speedometer_and_compass_like_the_town(ckpt):
+    """Accelerating at 1 m/s^2 while turning left at 0.2 rad/s: ego_status at the second plan is what
+    the town's observation gives for that motion (x right, y forward: vy = speed, ax = -speed * yaw rate)."""
+    agent = UADLeaderboardAgent(ckpt)
+    images = camera_images(agent)
+    for i in range(11):  # the second plan at t = 0.55
+        t = 0.05 * (i + 1)
+        yaw_deg = -90.0 - math.degrees(0.2 * t)  # CARLA yaw is clockwise: a left turn decreases it
+        agent.run_step(sensor_dict(agent, i, 0.0, -5.0 * t, yaw_deg, 5.0 + 1.0 * t, images), t)
+    speed = 5.55
+    expected = [
+        0.0,
+        speed,
+        -speed * 0.2,
+        1.0,
+        0.2,
+        speed,
+    ]  # EGO_STATUS_FIELDS: vx, vy, ax, ay, yaw_rate, speed
+    assert agent.last_batch["ego_status"][0].tolist() == pytest.approx(expected, abs=1e-3)
+    # and the previous frame, 0.5 s ago, was turned 0.1 rad to the right of the current heading
+    motion = agent.last_batch["ego_motion"][0, 0].numpy()
+    assert math.atan2(motion[1, 0], motion[0, 0]) == pytest.approx(-0.1, abs=1e-4)

@@ -17,6 +17,7 @@ town's 10 Hz step) of the speedometer and the compass.
 
 from __future__ import annotations
 
+import math
 from collections import deque
 
 import carla
@@ -61,7 +62,7 @@ class UADLeaderboardAgent(AutonomousAgent):
         self.route: RoutePlan | None = None
         self.history: deque = deque(maxlen=8)  # (timestamp, speed, yaw) of the last ticks
         self.plan_world = self.plan_origin = self.plan_time = self.last_time = None
-        self.last_batch, self.last_command = None, None
+        self.last_batch, self.last_command = None, None  # what the model saw last (for logs and tests)
 
     def sensors(self) -> list[dict]:
         """The rig's cameras, and GNSS + IMU at the planning-frame origin, and the speedometer."""
@@ -108,9 +109,8 @@ class UADLeaderboardAgent(AutonomousAgent):
         if not older:
             return 0.0, 0.0
         t, v, yaw = older[-1]
-        return (now_v - v) / (now_t - t), float(np.remainder(now_yaw - yaw + np.pi, 2 * np.pi) - np.pi) / (
-            now_t - t
-        )
+        span = now_t - t
+        return (now_v - v) / span, math.remainder(now_yaw - yaw, 2 * math.pi) / span
 
     def destroy(self) -> None:
         self.planner = self.sensing = None
