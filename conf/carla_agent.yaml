@@ -1,12 +1,14 @@
 # The CARLA leaderboard agent (src/uad/carla/uad_agent.py): pass this file, or a checkpoint / run directory
 # alone, as --agent-config. Fields and defaults: uad.carla.agent_config.CarlaAgentConfig; docs/carla.md.
 ckpt_path: ???          # checkpoint file or run directory (its checkpoints/last.ckpt); relative to this file
-rig: stp3               # conf/rig/<name>.yaml or a path: the cameras sensors() asks for
+rig: stp3               # conf/rig/<name>.yaml or a path (relative to this file): the cameras sensors() asks for
 queue_length: 2         # frames per batch when the run directory has no config_resolved.yaml
 plan_interval: 0.5      # s between plans (2 Hz); the controller runs every simulator tick on the held plan
 lat_ref: 0.0            # the map's geo-reference in degrees (0, 0 for the leaderboard towns)
 lon_ref: 0.0
 device: auto            # auto = cuda when available, else cpu
+raw_log: null           # a new folder: also write the sensors there as a raw log (uad.carla.raw_log); relative to this file
+raw_log_interval: 0.1   # s between written ticks (10 Hz)
 vehicle:                # the ego car the controller steers (vehicle.lincoln.mkz2017)
   wheelbase: 2.85       # m
   max_steer: 1.2217     # rad: front-wheel angle at steer = 1 (70 degrees)

@@ -3,6 +3,7 @@ package (its types need no server) and a tiny real UAD checkpoint: sensors from 
 contract, lidar2img against CARLA's own camera transform, the control, and the bad-config errors."""
 
 import importlib
+import json
 import math
 import sys
 from pathlib import Path
@@ -10,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from PIL import Image
 
 carla = pytest.importorskip(
     "carla", reason="the `carla` client package is not installed: pip install -e '.[carla]' (in '.[all]')"
@@ -18,6 +20,7 @@ carla = pytest.importorskip(
 from carla_helpers import carla_compass, carla_to_gps, left_turn_plan  # noqa: E402
 from train_helpers import REPO, tiny_checkpoint  # noqa: E402
 from uad.carla.base_agent import AutonomousAgent  # noqa: E402
+from uad.carla.sensor_rig import Rig  # noqa: E402
 from uad.carla.uad_agent import UADLeaderboardAgent, get_entry_point  # noqa: E402
 from uad.closed_loop.agents import Agent  # noqa: E402
 from uad.data.batch import MODEL_INPUT_KEYS, SAMPLE_SPEC, denormalize_images  # noqa: E402
@@ -260,3 +263,37 @@ def test_ego_status_differences_speedometer_and_compass_like_the_town(ckpt):
     # and the previous frame, 0.5 s ago, was turned 0.1 rad to the right of the current heading
     motion = agent.last_batch["ego_motion"][0, 0].numpy()
     assert math.atan2(motion[1, 0], motion[0, 0]) == pytest.approx(-0.1, abs=1e-4)
+
+
+def test_raw_log_writes_frames_and_poses_a_data_source_can_align(ckpt, tmp_path):
+    config = tmp_path / "agent.yaml"
+    config.write_text(f"ckpt_path: {ckpt}\nraw_log: log\n")  # relative to the YAML's folder
+    agent = UADLeaderboardAgent(str(config))
+    h, w = agent.rig.cameras[0].native_size
+    ramp = np.linspace(0, 255, w, dtype=np.float64)[None, :].repeat(h, 0)
+    images = {}
+    for n, name in enumerate(agent.rig.names):  # smooth BGRA images (JPEG keeps them to a few levels)
+        images[name] = np.stack(
+            [ramp, 255 - ramp, np.full((h, w), 60.0 * n), np.full((h, w), 255.0)], -1
+        ).astype(np.uint8)
+    for i in range(5):  # 20 Hz ticks, written every 0.1 s: t = 0.05, 0.15, 0.25
+        t = 0.05 * (i + 1)
+        agent.run_step(sensor_dict(agent, 100 + i, 2.0, -10.0 * t, -90.0, 10.0, images), t)
+    agent.destroy()
+    root = tmp_path / "log"
+    lines = [json.loads(line) for line in (root / "ego.jsonl").read_text().splitlines()]
+    assert [ln["index"] for ln in lines] == [0, 1, 2] and [ln["frame"] for ln in lines] == [100, 102, 104]
+    assert [ln["timestamp"] for ln in lines] == pytest.approx([0.05, 0.15, 0.25])
+    for ln in lines:  # the pose: 2 m east, 10 m/s north, facing north
+        assert (ln["x"], ln["y"], ln["yaw"]) == pytest.approx(
+            (2.0, 10.0 * ln["timestamp"], math.pi / 2), abs=1e-3
+        )
+        assert ln["speed"] == 10.0 and len(ln["gnss"]) == 3 and len(ln["accelerometer"]) == 3
+    assert Rig.load(str(root / "rig.yaml")) == Rig.load("stp3")  # the calibration travels with the log
+    for name in images:
+        files = sorted((root / "cameras" / name).iterdir())
+        assert [f.name for f in files] == ["000000.jpg", "000001.jpg", "000002.jpg"]
+        rgb = np.asarray(Image.open(files[-1]), dtype=np.float64)  # (H, W, 3)
+        assert np.abs(rgb - images[name][..., 2::-1]).mean() < 2.0  # RGB of the BGRA input
+    with pytest.raises(FileExistsError, match=f"raw log {root}: already holds a log"):
+        UADLeaderboardAgent(str(config))

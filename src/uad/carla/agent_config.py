@@ -2,8 +2,8 @@
 
 A checkpoint or run directory alone drives with the defaults below (the ST-P3 rig, CARLA's Lincoln
 MKZ geometry, the town's controller gains). A YAML file (example: conf/carla_agent.yaml) sets
-`ckpt_path` (relative to the YAML's folder when relative) and any field to change; an unknown key is
-an error that names it.
+`ckpt_path` and any field to change; its relative paths (ckpt_path, a rig file, raw_log) are relative
+to the YAML's folder; an unknown key is an error that names it.
 
 Vehicle defaults, for the leaderboard 1.0 ego car (vehicle.lincoln.mkz2017): wheelbase 2.85 m; front
 wheels turn 70 degrees at steer = 1 (CARLA's physics control for that car; `max_steer` maps the
@@ -38,12 +38,15 @@ class CarlaAgentConfig:
     lat_ref: float = 0.0  # the map's geo-reference (deg): 0, 0 for the leaderboard towns
     lon_ref: float = 0.0
     device: str = "auto"  # torch device of the model: auto = cuda when available, else cpu
+    raw_log: str | None = None  # a new folder: also write what the sensors give there (uad.carla.raw_log)
+    raw_log_interval: float = 0.1  # s between written ticks (10 Hz)
     vehicle: VehicleConfig = field(default_factory=mkz_vehicle)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
 
     def __post_init__(self):
-        if not self.plan_interval > 0:
-            raise ValueError(f"CARLA agent config: plan_interval must be > 0 s, got {self.plan_interval}")
+        for name in ("plan_interval", "raw_log_interval"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"CARLA agent config: {name} must be > 0 s, got {getattr(self, name)}")
 
 
 def load_agent_config(path: str) -> CarlaAgentConfig:
@@ -69,10 +72,17 @@ def load_agent_config(path: str) -> CarlaAgentConfig:
     ckpt = str(values.get("ckpt_path") or "")
     if ckpt in ("", "???"):
         raise ValueError(f"CARLA agent config {path}: ckpt_path is required (a checkpoint or run directory)")
-    if not Path(ckpt).is_absolute():
-        ckpt = str(Path(path).parent / ckpt)
-    values["ckpt_path"] = checked_ckpt(ckpt, path)
+    values["ckpt_path"] = checked_ckpt(beside(ckpt, path), path)
+    if str(values.get("rig", "")).endswith((".yaml", ".yml")):
+        values["rig"] = beside(values["rig"], path)
+    if values.get("raw_log"):
+        values["raw_log"] = beside(values["raw_log"], path)
     return CarlaAgentConfig(**values)
+
+
+def beside(value: str, config_path: str) -> str:
+    """A path of the YAML file, relative to the YAML's folder unless absolute."""
+    return str(value) if Path(value).is_absolute() else str(Path(config_path).parent / value)
 
 
 def checked_ckpt(ckpt_path: str, where: str) -> str:
