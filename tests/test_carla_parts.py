@@ -92,7 +92,7 @@ def test_route_command_announces_the_manoeuvre_within_the_lookahead():
     assert RoutePlan(lane_change).command((0.0, 12.0)) == 0  # right, 8 m before the change
 
 
-def test_rig_as_sensors_and_lidar2img_from_the_config_file():
+def test_rig_as_sensors_and_lidar2img_from_the_config_file(tmp_path):
     rig = Rig.load("stp3")
     raw = yaml.safe_load((Path(CONFIG_DIR) / "rig" / "stp3.yaml").read_text())
     assert rig.names == [c["name"] for c in raw["cameras"]]
@@ -119,6 +119,14 @@ def test_rig_as_sensors_and_lidar2img_from_the_config_file():
     assert pixel(front, (20 * math.tan(b), 20.0, 0.0))[0] == pytest.approx(112.0)
     with pytest.raises(FileNotFoundError, match=r"rig 'nope'.*named rigs: \['nuscenes', 'stp3'\]"):
         Rig.load("nope")
+    text = (Path(CONFIG_DIR) / "rig" / "stp3.yaml").read_text()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text.replace("fov_deg: 100.0, native", "native", 1))
+    with pytest.raises(ValueError, match=f"rig file {bad}: missing or malformed field 'fov_deg'"):
+        Rig.load(str(bad))
+    bad.write_text(text.replace("yaw_deg: 60.0", "yaw_deg: .nan"))
+    with pytest.raises(ValueError, match=f"rig file {bad}: camera CAM_FRONT_LEFT has mount .*nan"):
+        Rig.load(str(bad))
 
 
 def test_agent_config_file_is_the_code_default_and_bad_files_name_the_problem(tmp_path):

@@ -94,7 +94,7 @@ class RoutePlan:
         for i, kind in enumerate(self.kinds):
             if kind == STRAIGHT:
                 continue
-            if self.turns and self.turns[-1][2] == kind and self.kinds[i - 1] == kind:
+            if i > 0 and self.kinds[i - 1] == kind:  # the run goes on
                 self.turns[-1] = (self.turns[-1][0], float(self.arc[i]), kind)
             else:
                 self.turns.append((float(self.arc[i]), float(self.arc[i]), kind))

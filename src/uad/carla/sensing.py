@@ -91,6 +91,3 @@ class SensorBatcher:
             "ego_status": torch.as_tensor(np.asarray(ego_status), dtype=torch.float32)[None],  # (1, 6)
             "command": torch.tensor([int(command)], dtype=torch.long),  # (1,)
         }
-
-    def reset(self) -> None:
-        self.frames.clear()

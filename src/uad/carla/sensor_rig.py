@@ -71,10 +71,14 @@ class Rig:
         names = [c.name for c in cameras]
         if not cameras or len(set(names)) != len(names):
             raise ValueError(f"rig file {path}: needs at least one camera and unique names, got {names}")
+        if not all(math.isfinite(v) for v in lidar):
+            raise ValueError(f"rig file {path}: lidar position {lidar} is not finite")
         for c in cameras:
-            if not 0 < c.fov_deg < 180 or min(c.native_size) <= 0:
+            finite = all(math.isfinite(v) for v in (c.x, c.y, c.z, c.yaw_deg))
+            if not finite or not 0 < c.fov_deg < 180 or min(c.native_size) <= 0:
                 raise ValueError(
-                    f"rig file {path}: camera {c.name} has fov {c.fov_deg} / size {c.native_size}"
+                    f"rig file {path}: camera {c.name} has mount {(c.x, c.y, c.z, c.yaw_deg)}, fov "
+                    f"{c.fov_deg}, size {c.native_size} (finite, 0 < fov < 180, positive size)"
                 )
         return cls(str(data.get("name", path.stem)), lidar, cameras)
 
