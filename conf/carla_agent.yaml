@@ -7,7 +7,7 @@ plan_interval: 0.5      # s between plans (2 Hz); the controller runs every simu
 lat_ref: 0.0            # the map's geo-reference in degrees (0, 0 for the leaderboard towns)
 lon_ref: 0.0
 device: auto            # auto = cuda when available, else cpu
-raw_log: null           # a new folder: also write the sensors there as a raw log (uad.carla.raw_log); relative to this file
+raw_log: null           # a folder: also write the sensors there as a raw log, NNN/ per route (uad.carla.raw_log); relative to this file
 raw_log_interval: 0.1   # s between written ticks (10 Hz)
 vehicle:                # the ego car the controller steers (vehicle.lincoln.mkz2017)
   wheelbase: 2.85       # m

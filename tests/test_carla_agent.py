@@ -168,6 +168,8 @@ def test_bad_agent_config_names_the_path_and_the_sensor(ckpt, tmp_path):
         UADLeaderboardAgent(str(missing))
     with pytest.raises(FileNotFoundError, match=f"{tmp_path}: directory has no checkpoints/last.ckpt"):
         UADLeaderboardAgent(str(tmp_path))
+    with pytest.raises(ValueError, match="--agent-config is empty"):
+        UADLeaderboardAgent("")  # the leaderboard's default when the flag is left out
     # a rig with a camera the sensor dict lacks: the sensor dict is the stp3 one, the rig asks for CAM_BACK_LEFT
     rig = tmp_path / "five.yaml"
     rig.write_text(
@@ -280,7 +282,7 @@ def test_raw_log_writes_frames_and_poses_a_data_source_can_align(ckpt, tmp_path)
         t = 0.05 * (i + 1)
         agent.run_step(sensor_dict(agent, 100 + i, 2.0, -10.0 * t, -90.0, 10.0, images), t)
     agent.destroy()
-    root = tmp_path / "log"
+    root = tmp_path / "log" / "000"  # the first route's log
     lines = [json.loads(line) for line in (root / "ego.jsonl").read_text().splitlines()]
     assert [ln["index"] for ln in lines] == [0, 1, 2] and [ln["frame"] for ln in lines] == [100, 102, 104]
     assert [ln["timestamp"] for ln in lines] == pytest.approx([0.05, 0.15, 0.25])
@@ -295,5 +297,5 @@ def test_raw_log_writes_frames_and_poses_a_data_source_can_align(ckpt, tmp_path)
         assert [f.name for f in files] == ["000000.jpg", "000001.jpg", "000002.jpg"]
         rgb = np.asarray(Image.open(files[-1]), dtype=np.float64)  # (H, W, 3)
         assert np.abs(rgb - images[name][..., 2::-1]).mean() < 2.0  # RGB of the BGRA input
-    with pytest.raises(FileExistsError, match=f"raw log {root}: already holds a log"):
-        UADLeaderboardAgent(str(config))
+    UADLeaderboardAgent(str(config)).destroy()  # the next route (the leaderboard builds a new agent)
+    assert sorted(p.name for p in (tmp_path / "log").iterdir()) == ["000", "001"]

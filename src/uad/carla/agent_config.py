@@ -38,7 +38,7 @@ class CarlaAgentConfig:
     lat_ref: float = 0.0  # the map's geo-reference (deg): 0, 0 for the leaderboard towns
     lon_ref: float = 0.0
     device: str = "auto"  # torch device of the model: auto = cuda when available, else cpu
-    raw_log: str | None = None  # a new folder: also write what the sensors give there (uad.carla.raw_log)
+    raw_log: str | None = None  # a folder: also write the sensors there, NNN/ per route (uad.carla.raw_log)
     raw_log_interval: float = 0.1  # s between written ticks (10 Hz)
     vehicle: VehicleConfig = field(default_factory=mkz_vehicle)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
@@ -51,7 +51,11 @@ class CarlaAgentConfig:
 
 def load_agent_config(path: str) -> CarlaAgentConfig:
     """The config `--agent-config` names; raises naming the file, the key or the missing checkpoint."""
-    path = str(path)
+    path = str(path or "")
+    if not path:
+        raise ValueError(
+            "CARLA agent: --agent-config is empty; pass a checkpoint, a run directory or an agent YAML"
+        )
     if not path.endswith((".yaml", ".yml")):
         return CarlaAgentConfig(ckpt_path=checked_ckpt(path, "--agent-config"))
     if not Path(path).is_file():

@@ -1,6 +1,8 @@
 """A raw log of what the agent's sensors give (DESIGN.md §12): frames per camera and ego poses.
 
-Written as an unlabeled fleet would record it, so that a raw-log data source can read it later:
+Written as an unlabeled fleet would record it, so that a raw-log data source can read it later. The
+leaderboard builds a new agent per route, so each writer takes the next free numbered folder
+`<folder>/000`, `001`, ... as its root:
 
     <root>/log.yaml                  rig name, geo-reference, the frames' conventions, camera names
     <root>/rig.yaml                  the rig (conf/rig schema): the calibration of these frames
@@ -31,10 +33,8 @@ JPEG_QUALITY = 95
 
 
 class RawLogWriter:
-    def __init__(self, root, rig: Rig, lat_ref: float = 0.0, lon_ref: float = 0.0):
-        self.root, self.rig, self.index = Path(root), rig, 0
-        if (self.root / "ego.jsonl").exists():
-            raise FileExistsError(f"raw log {self.root}: already holds a log (ego.jsonl); pick a new folder")
+    def __init__(self, folder, rig: Rig, lat_ref: float = 0.0, lon_ref: float = 0.0):
+        self.root, self.rig, self.index = new_log_folder(Path(folder)), rig, 0
         for camera in rig.names:
             (self.root / "cameras" / camera).mkdir(parents=True, exist_ok=True)
         rig_data = {
@@ -85,3 +85,15 @@ class RawLogWriter:
 
     def close(self) -> None:
         self.ego.close()
+
+
+def new_log_folder(folder: Path) -> Path:
+    """The first free `folder/NNN`, created (mkdir fails if another writer took it first)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    for i in range(1000):
+        try:
+            (folder / f"{i:03d}").mkdir()
+            return folder / f"{i:03d}"
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"raw log {folder}: 000 ... 999 are all taken; pick a new folder")
