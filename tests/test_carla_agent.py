@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+import yaml
 from PIL import Image
 
 carla = pytest.importorskip(
@@ -60,33 +61,34 @@ def sensor_dict(agent, frame: int, x: float, y: float, yaw_deg: float, speed: fl
     return data
 
 
-def test_sensors_match_the_rig_and_the_leaderboard_limits(agent):
+def test_sensors_match_the_rig_file_and_the_leaderboard_limits(agent):
+    rig = yaml.safe_load((REPO / "conf" / "rig" / "stp3.yaml").read_text())  # the file, not our loader
     sensors = agent.sensors()
     cameras = [s for s in sensors if s["type"] == "sensor.camera.rgb"]
-    assert [s["id"] for s in cameras] == ["CAM_FRONT", "CAM_FRONT_LEFT", "CAM_FRONT_RIGHT", "CAM_BACK"]
-    assert len(sensors) == 4 + 3 and len({s["id"] for s in sensors}) == len(sensors)
+    assert [s["id"] for s in cameras] == [c["name"] for c in rig["cameras"]]
+    assert len(sensors) == len(rig["cameras"]) + 3 and len({s["id"] for s in sensors}) == len(sensors)
     assert {s["type"] for s in sensors} - {"sensor.camera.rgb"} == {
         "sensor.other.imu",
         "sensor.other.gnss",
         "sensor.speedometer",
     }
-    for spec, cam in zip(cameras, agent.rig.cameras):
+    for spec, cam in zip(cameras, rig["cameras"]):
         transform = carla.Transform(
             carla.Location(x=spec["x"], y=spec["y"], z=spec["z"]),
             carla.Rotation(pitch=spec["pitch"], yaw=spec["yaw"], roll=spec["roll"]),
         )
         forward = transform.get_forward_vector()  # CARLA: x forward, y right
-        a = math.radians(cam.yaw_deg)  # the rig: counter-clockwise (left) positive
-        assert (forward.x, forward.y) == pytest.approx((math.cos(a), -math.sin(a)), abs=1e-6), cam.name
-        assert (transform.location.x, transform.location.y, transform.location.z) == pytest.approx(
-            (cam.x, -cam.y, cam.z)
-        )
-        assert (spec["height"], spec["width"], spec["fov"]) == (*cam.native_size, cam.fov_deg)
+        a = math.radians(cam["yaw_deg"])  # the rig: counter-clockwise (left) positive
+        assert (forward.x, forward.y, forward.z) == pytest.approx((math.cos(a), -math.sin(a), 0.0), abs=1e-6)
+        location = transform.location
+        assert (location.x, location.y, location.z) == pytest.approx((cam["x"], -cam["y"], cam["z"]))
+        assert [spec["height"], spec["width"], spec["fov"]] == [*cam["native_size"], cam["fov_deg"]]
         # the leaderboard 1.0 refuses a sensor further than 3 m from the vehicle origin
         assert math.sqrt(spec["x"] ** 2 + spec["y"] ** 2 + spec["z"] ** 2) <= 3.0
     assert [s["yaw"] for s in cameras] == [0.0, -60.0, 60.0, -180.0]
+    assert len(cameras) <= 4  # the leaderboard 1.0's limit of RGB cameras
     gnss = next(s for s in sensors if s["type"] == "sensor.other.gnss")
-    assert (gnss["x"], gnss["y"], gnss["z"]) == agent.rig.lidar  # at the planning-frame origin
+    assert (gnss["x"], gnss["y"], gnss["z"]) == (rig["lidar"]["x"], -rig["lidar"]["y"], rig["lidar"]["z"])
 
 
 def test_run_step_returns_vehicle_controls_and_plans_at_2_hz(ckpt):
