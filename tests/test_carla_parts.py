@@ -73,23 +73,36 @@ def test_route_command_announces_the_manoeuvre_within_the_lookahead():
     assert (
         kind == "left" and start == pytest.approx(60.0, abs=1e-3) and end == pytest.approx(60 + 15.7, abs=0.1)
     )
-    # the car drives the route (world x east, y north); command at each position, in order
-    drive = {
-        (0.0, 10.0): 2,
-        (0.0, 49.0): 2,
-        (0.0, 51.0): 1,
-        (0.0, 59.0): 1,
-        (-2.9, 69.5): 1,
-        (-12.0, 70.0): 2,
+    # the car drives the route (world x east, y north, yaw from east); the command at each pose, in order
+    north, west = math.pi / 2, math.pi
+    drive = {  # pose (x, y, yaw) -> command
+        (0.0, 10.0, north): 2,
+        (0.0, 49.0, north): 2,
+        (0.0, 51.0, north): 1,
+        (0.0, 59.0, north): 1,
+        (-2.9, 69.5, 2.4): 1,
+        (-12.0, 70.0, west): 2,
     }
-    assert [plan.command(xy) for xy in drive] == list(drive.values())
+    assert [plan.command(pose) for pose in drive] == list(drive.values())
     # route points in the car's frame: at the start facing north, the turn's end is ahead-left
     ego = plan.in_ego_frame((0.0, 0.0, math.pi / 2))
     assert ego[75] == pytest.approx([-10.0, 70.0], abs=1e-3)  # the turn's last point
     lane_change = [(carla_to_gps(0.0, -float(i)), RoadOption.LANEFOLLOW) for i in range(20)] + [
         (carla_to_gps(3.5 * (i + 1) / 10, -20.0 - i), RoadOption.CHANGELANERIGHT) for i in range(10)
     ]
-    assert RoutePlan(lane_change).command((0.0, 12.0)) == 0  # right, 8 m before the change
+    assert RoutePlan(lane_change).command((0.0, 12.0, math.pi / 2)) == 0  # right, 8 m before the change
+    # a route that comes back 4 m beside itself: a car drifting towards the return leg stays on its leg
+    out = [(carla_to_gps(0.0, -float(i)), RoadOption.LANEFOLLOW) for i in range(41)]
+    turn = [
+        (carla_to_gps(2.0 - 2.0 * math.cos(a), -40.0 - 2.0 * math.sin(a)), RoadOption.RIGHT)
+        for a in np.linspace(0.3, 2.8, 8)
+    ]
+    back = [(carla_to_gps(4.0, -40.0 + float(i)), RoadOption.LANEFOLLOW) for i in range(41)]
+    u_turn = RoutePlan(out + turn + back)
+    assert u_turn.locate(u_turn.in_ego_frame((0.0, 15.0, math.pi / 2))) == pytest.approx(15.0)
+    assert u_turn.locate(u_turn.in_ego_frame((2.2, 20.0, math.pi / 2))) == pytest.approx(
+        20.0
+    )  # 1.8 m from the return leg
 
 
 def test_rig_as_sensors_and_lidar2img_from_the_config_file(tmp_path):

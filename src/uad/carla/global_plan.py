@@ -14,8 +14,9 @@ Mapping to our command (0 RIGHT, 1 LEFT, 2 STRAIGHT):
 A run of consecutive points with a LEFT or RIGHT command is one manoeuvre, spanning its first to its
 last point in route arc length: the town's turns. The command at the car's arc length is then the
 town's rule, `uad.closed_loop.command.route_command`: the next manoeuvre not yet ended, if it starts
-within the look-ahead (10 m), else STRAIGHT. The car's arc length is its projection onto the route,
-searched in a window around the last one so that a route passing near itself cannot make it jump.
+within the look-ahead (10 m), else STRAIGHT. The car's arc length is where the route, converted from
+GPS into the car's frame, passes nearest to the car, searched in a window around the last one so that
+a route passing near itself cannot make it jump.
 """
 
 from __future__ import annotations
@@ -101,25 +102,27 @@ class RoutePlan:
         self.lookahead, self.end_margin, self.window = float(lookahead), float(end_margin), float(window)
         self.s: float | None = None  # the car's arc length, tracked
 
-    def locate(self, xy) -> float:
-        """Arc length of the car at world xy: nearest point on the route near the last one."""
-        a, b = self.points[:-1], self.points[1:]
-        seg = b - a
-        length2 = np.maximum((seg**2).sum(1), 1e-12)
-        t = np.clip(((np.asarray(xy) - a) * seg).sum(1) / length2, 0.0, 1.0)  # (P-1,)
-        dist = np.linalg.norm(a + t[:, None] * seg - np.asarray(xy), axis=1)
-        s = self.arc[:-1] + t * np.sqrt(length2)
-        if self.s is not None:  # only segments near the last position
-            dist = np.where(
-                (self.arc[1:] >= self.s - 5.0) & (self.arc[:-1] <= self.s + self.window), dist, np.inf
-            )
-        self.s = float(s[int(np.argmin(dist))])
-        return self.s
-
-    def command(self, xy) -> int:
-        """The route command (0 RIGHT, 1 LEFT, 2 STRAIGHT) for the car at world xy."""
-        return route_command(self.turns, self.locate(xy), self.lookahead, self.end_margin)
-
     def in_ego_frame(self, pose: tuple) -> np.ndarray:
         """[P, 2] the route's points in the planning frame of pose (x, y, yaw): x right, y forward."""
         return to_frame(self.points, pose)
+
+    def locate(self, route: np.ndarray) -> float:
+        """Arc length of the car on the route, given the route in the car's frame [P, 2]: the nearest
+        point to the origin, among the segments near the last position."""
+        a, b = route[:-1], route[1:]
+        seg = b - a
+        length2 = np.maximum((seg**2).sum(1), 1e-12)
+        t = np.clip(-(a * seg).sum(1) / length2, 0.0, 1.0)  # (P-1,) projection of the origin
+        dist = np.linalg.norm(a + t[:, None] * seg, axis=1)
+        s = self.arc[:-1] + t * np.sqrt(length2)
+        if self.s is not None:
+            near = (self.arc[1:] >= self.s - 5.0) & (self.arc[:-1] <= self.s + self.window)
+            dist = np.where(near, dist, np.inf)
+        self.s = float(s[int(np.argmin(dist))])
+        return self.s
+
+    def command(self, pose: tuple) -> int:
+        """The route command (0 RIGHT, 1 LEFT, 2 STRAIGHT) for the car at world pose (x, y, yaw)."""
+        return route_command(
+            self.turns, self.locate(self.in_ego_frame(pose)), self.lookahead, self.end_margin
+        )

@@ -95,7 +95,7 @@ class UADLeaderboardAgent(AutonomousAgent):
             self.raw_log_time = timestamp
         if self.plan_time is None or timestamp - self.plan_time >= self.config.plan_interval - 1e-6:
             self.sensing.record(input_data, pose)
-            command = self.route.command(pose[:2]) if self.route is not None else STRAIGHT
+            command = self.route.command(pose) if self.route is not None else STRAIGHT
             batch = self.sensing.batch(ego_status(speed, *self.rates()), command)
             plan = check_plan(self.planner.plan(batch), self.planner)  # (T, 2) planning frame
             self.plan_world, self.plan_origin, self.plan_time = to_world(plan, pose), pose, timestamp
