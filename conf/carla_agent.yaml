@@ -6,6 +6,7 @@ queue_length: 2         # frames per batch when the run directory has no config_
 plan_interval: 0.5      # s between plans (2 Hz); the controller runs every simulator tick on the held plan
 lat_ref: 0.0            # the map's geo-reference in degrees (0, 0 for the leaderboard towns)
 lon_ref: 0.0
+gnss_gain: 0.05         # share of each GNSS fix taken per tick, the rest dead reckoning (speedometer + compass); 1 = raw GNSS
 device: auto            # auto = cuda when available, else cpu
 raw_log: null           # a folder: also write the sensors there as a raw log, NNN/ per route (uad.carla.raw_log); relative to this file
 raw_log_interval: 0.1   # s between written ticks (10 Hz)

@@ -225,8 +225,12 @@ class FixedPlan(Agent):
         return self.fixed
 
 
-def test_the_held_plan_steers_the_car_back_onto_it_in_the_world_frame(ckpt):
-    agent = UADLeaderboardAgent(ckpt)
+def test_the_held_plan_steers_the_car_back_onto_it_in_the_world_frame(ckpt, tmp_path):
+    config = tmp_path / "raw_gnss.yaml"
+    config.write_text(
+        f"ckpt_path: {ckpt}\ngnss_gain: 1.0\n"
+    )  # the pose is the GNSS fix: the car is put 1 m aside
+    agent = UADLeaderboardAgent(str(config))
     straight = [(0.0, 4.0 * (k + 1)) for k in range(6)]  # 8 m/s straight ahead (0.5 s steps)
     agent.planner = FixedPlan(straight)
     images = camera_images(agent)

@@ -15,7 +15,7 @@ from train_helpers import REPO
 from uad import CONFIG_DIR
 from uad.carla.agent_config import CarlaAgentConfig, load_agent_config
 from uad.carla.global_plan import RoutePlan, road_option_command
-from uad.carla.gnss import compass_to_yaw, gps_to_xy
+from uad.carla.gnss import PositionFilter, compass_to_yaw, gps_to_xy
 from uad.carla.sensor_rig import Rig
 from uad.data.synthetic.targets import to_frame
 
@@ -65,6 +65,37 @@ def test_gps_to_ego_frame_on_hand_built_cases():
     assert to_frame(east, facing_north) == pytest.approx([10.0, 0.0], abs=1e-3)  # right
     assert to_frame(north, facing_east) == pytest.approx([-10.0, 0.0], abs=1e-3)  # left
     assert to_frame(east, facing_east) == pytest.approx([0.0, 10.0], abs=1e-3)  # ahead
+
+
+def test_position_filter_follows_the_car_and_removes_the_leaderboards_gnss_noise():
+    """A car drives 10 s at 8 m/s, straight then on a 20 m circle (rear axle); the GNSS sits 2.725 m
+    ahead of the rear axle; fixes at 20 Hz, exact or with the leaderboard's 5e-6 deg (0.56 m) noise."""
+    dt, v, d, radius = 0.05, 8.0, 2.725, 20.0
+    rear, yaw, truth = np.zeros(2), math.pi / 2, []
+    for i in range(200):
+        turning = i >= 60
+        rate = v / radius if turning else 0.0
+        mid = yaw + 0.5 * rate * dt
+        rear = rear + v * dt * np.array([math.cos(mid), math.sin(mid)])
+        yaw += rate * dt
+        truth.append((rear + d * np.array([math.cos(yaw), math.sin(yaw)]), yaw))
+    sigma = 5e-6 * math.pi / 180 * EARTH_RADIUS  # metres of the noise
+    rng = np.random.default_rng(0)
+    for noise, bound in ((0.0, 0.005), (sigma, 0.16)):
+        f = PositionFilter(gain=0.05, offset=d)
+        errors, raw = [], []
+        for i, (xy, yaw) in enumerate(truth):
+            fix = xy + noise * rng.standard_normal(2)
+            errors.append(np.linalg.norm(f.update(fix, yaw, v, i * dt) - xy))
+            raw.append(np.linalg.norm(fix - xy))
+        rms = float(np.sqrt(np.mean(np.square(errors[40:]))))
+        print(
+            f"GNSS noise {noise:.2f} m: raw fix error RMS {np.sqrt(np.mean(np.square(raw))):.3f} m, filtered {rms:.3f} m"
+        )
+        assert rms < bound
+    assert PositionFilter(gain=1.0).update(np.array([3.0, 4.0]), 0.0, 5.0, 0.0).tolist() == [3.0, 4.0]
+    with pytest.raises(ValueError, match="gain must be in"):
+        PositionFilter(gain=0.0)
 
 
 def test_route_command_announces_the_manoeuvre_within_the_lookahead():

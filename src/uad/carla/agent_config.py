@@ -37,6 +37,9 @@ class CarlaAgentConfig:
     plan_interval: float = 0.5  # s between plans (UAD plans at 2 Hz; the last plan is held between)
     lat_ref: float = 0.0  # the map's geo-reference (deg): 0, 0 for the leaderboard towns
     lon_ref: float = 0.0
+    gnss_gain: float = (
+        0.05  # share of each GNSS fix's innovation taken (uad.carla.gnss.PositionFilter); 1 = raw
+    )
     device: str = "auto"  # torch device of the model: auto = cuda when available, else cpu
     raw_log: str | None = None  # a folder: also write the sensors there, NNN/ per route (uad.carla.raw_log)
     raw_log_interval: float = 0.1  # s between written ticks (10 Hz)
@@ -47,6 +50,8 @@ class CarlaAgentConfig:
         for name in ("plan_interval", "raw_log_interval"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"CARLA agent config: {name} must be > 0 s, got {getattr(self, name)}")
+        if not 0 < self.gnss_gain <= 1:
+            raise ValueError(f"CARLA agent config: gnss_gain must be in (0, 1], got {self.gnss_gain}")
 
 
 def load_agent_config(path: str) -> CarlaAgentConfig:

@@ -35,3 +35,36 @@ def gps_to_xy(lat, lon, lat_ref: float = 0.0, lon_ref: float = 0.0) -> np.ndarra
 def compass_to_yaw(compass: float) -> float:
     """CARLA compass (rad, clockwise from north) -> yaw (rad, counter-clockwise from east), in (-pi, pi]."""
     return math.remainder(math.pi / 2 - float(compass), 2 * math.pi)
+
+
+class PositionFilter:
+    """GNSS blended with dead reckoning, for a pose that is steady from tick to tick.
+
+    The leaderboard 1.0 adds noise to every GNSS fix (5e-6 deg, about 0.56 m per axis); re-expressing
+    the held plan with such a pose would jitter the steering each tick. Each tick the position moves
+    with the speedometer along the compass heading (the speed of the rear axle; the point `offset`
+    ahead of it also swings sideways while turning), then takes `gain` of the GNSS innovation. With
+    fixes at 20 Hz and gain 0.05 the noise shrinks to sqrt(g / (2 - g)) = 16 % of a fix's and a
+    GNSS-vs-odometry offset decays within about 1 s; gain 1 is the raw GNSS.
+    """
+
+    def __init__(self, gain: float = 0.05, offset: float = 0.0):
+        if not 0 < gain <= 1:
+            raise ValueError(f"GNSS filter: gain must be in (0, 1], got {gain}")
+        self.gain, self.offset = float(gain), float(offset)
+        self.xy: np.ndarray | None = None  # filtered position of the planning-frame origin (x east, y north)
+        self.last: tuple[float, float] | None = None  # (timestamp, yaw) of the last update
+
+    def update(self, fix: np.ndarray, yaw: float, speed: float, timestamp: float) -> np.ndarray:
+        fix = np.asarray(fix, dtype=np.float64)
+        if self.xy is None:
+            self.xy = fix
+        else:
+            t0, yaw0 = self.last
+            mid = yaw0 + 0.5 * math.remainder(yaw - yaw0, 2 * math.pi)
+            heading = np.array([math.cos(mid), math.sin(mid)])
+            swing = self.offset * np.array([math.cos(yaw) - math.cos(yaw0), math.sin(yaw) - math.sin(yaw0)])
+            predicted = self.xy + speed * (timestamp - t0) * heading + swing
+            self.xy = predicted + self.gain * (fix - predicted)
+        self.last = (float(timestamp), float(yaw))
+        return self.xy

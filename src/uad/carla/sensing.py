@@ -3,8 +3,9 @@
 `input_data[sensor_id] = (frame, data)`: a camera is a BGRA uint8 array [H, W, 4] at the rig's native
 size, the speedometer `{'speed': m/s}`, the IMU a 7-array (accelerometer xyz, gyroscope xyz, compass),
 the GNSS (lat, lon, alt). Cameras are converted to RGB, resized to the model's size with PIL bilinear
-(as the nuScenes source resizes its files) and normalised; GNSS and compass give the pose of the
-planning-frame origin (the GNSS is mounted there) in the agent's world frame (`uad.carla.gnss`).
+(as the nuScenes source resizes its files) and normalised; GNSS (filtered with the speedometer) and
+compass give the pose of the planning-frame origin (the GNSS is mounted there) in the agent's world
+frame (`uad.carla.gnss`).
 
 The queue is the observation queue of the town: one frame per planning tick (0.5 s apart, oldest
 first), the oldest repeated at the start of a route; `ego_motion` maps each queued frame into the
@@ -19,7 +20,7 @@ import numpy as np
 import torch
 from PIL import Image
 
-from uad.carla.gnss import compass_to_yaw, gps_to_xy
+from uad.carla.gnss import PositionFilter, compass_to_yaw, gps_to_xy
 from uad.carla.sensor_rig import Rig
 from uad.closed_loop.observation import relative_motion
 from uad.data.batch import normalize_images
@@ -38,20 +39,31 @@ def reading(input_data: dict, sensor_id: str):
 
 
 class SensorBatcher:
-    def __init__(self, rig: Rig, image_size, queue_length: int, lat_ref: float = 0.0, lon_ref: float = 0.0):
+    def __init__(
+        self,
+        rig: Rig,
+        image_size,
+        queue_length: int,
+        lat_ref: float = 0.0,
+        lon_ref: float = 0.0,
+        position=None,
+    ):
         self.rig, self.image_size = rig, (int(image_size[0]), int(image_size[1]))
         self.queue_length, self.lat_ref, self.lon_ref = int(queue_length), float(lat_ref), float(lon_ref)
+        self.position = position or PositionFilter(gain=1.0)  # raw GNSS unless given a filter
         self.lidar2img = torch.from_numpy(rig.lidar2img(self.image_size)).float()  # (N, 4, 4)
         self.frames: deque = deque(maxlen=self.queue_length)  # (pose, images [N, 3, H, W])
         self.yaw = 0.0  # last valid compass heading (CARLA's compass can read NaN on the first ticks)
 
-    def pose(self, input_data: dict) -> tuple[float, float, float]:
-        """World (x east, y north, yaw) of the planning-frame origin, from GNSS and compass."""
+    def pose(self, input_data: dict, timestamp: float) -> tuple[float, float, float]:
+        """World (x east, y north, yaw) of the planning-frame origin: the compass, and the GNSS fix
+        through the position filter (with the speedometer)."""
         lat, lon = np.asarray(reading(input_data, GNSS_ID), dtype=np.float64)[:2]
         compass = float(np.asarray(reading(input_data, IMU_ID), dtype=np.float64)[6])
         if np.isfinite(compass):
             self.yaw = compass_to_yaw(compass)
-        x, y = gps_to_xy(lat, lon, self.lat_ref, self.lon_ref)
+        fix = gps_to_xy(lat, lon, self.lat_ref, self.lon_ref)
+        x, y = self.position.update(fix, self.yaw, max(self.speed(input_data), 0.0), timestamp)
         return float(x), float(y), self.yaw
 
     def speed(self, input_data: dict) -> float:

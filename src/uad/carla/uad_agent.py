@@ -6,8 +6,9 @@ the base's constructor calls `setup`. With the leaderboard on the path the class
 `AutonomousAgent`; without it, the stand-in of `uad.carla.base_agent` (same method names), so that
 the agent is built and stepped in tests on sensor dicts in the leaderboard's format.
 
-Per simulator tick (20 Hz on the leaderboard): the pose from GNSS + compass, the speed from the
-speedometer; every `plan_interval` (0.5 s) the current cameras join the queue, the route command
+Per simulator tick (20 Hz on the leaderboard): the pose from the compass and the GNSS, filtered with
+the speedometer (the leaderboard's GNSS is noisy; `uad.carla.gnss.PositionFilter`), the speed from
+the speedometer; every `plan_interval` (0.5 s) the current cameras join the queue, the route command
 comes from the global plan (`uad.carla.global_plan`) and the model plans through the closed-loop
 `UADAgent`; between plans the last plan is held in world coordinates and handed to the one
 closed-loop controller re-expressed in the current frame, with its origin and age, as the town does.
@@ -27,6 +28,7 @@ import torch
 
 from uad.carla.agent_config import load_agent_config
 from uad.carla.global_plan import RoutePlan
+from uad.carla.gnss import PositionFilter
 from uad.carla.raw_log import RawLogWriter
 from uad.carla.sensing import GNSS_ID, IMU_ID, SPEED_ID, SensorBatcher
 from uad.carla.sensor_rig import Rig
@@ -57,8 +59,9 @@ class UADLeaderboardAgent(AutonomousAgent):
         self.rig = Rig.load(cfg.rig)
         device = cfg.device if cfg.device != "auto" else ("cuda" if torch.cuda.is_available() else "cpu")
         self.planner = UADAgent(cfg.ckpt_path, cfg.queue_length, device=device)
+        position = PositionFilter(cfg.gnss_gain, cfg.vehicle.rear_axle_offset)
         self.sensing = SensorBatcher(
-            self.rig, self.planner.image_size, self.planner.queue_length, cfg.lat_ref, cfg.lon_ref
+            self.rig, self.planner.image_size, self.planner.queue_length, cfg.lat_ref, cfg.lon_ref, position
         )
         self.controller = TrajectoryController(cfg.controller, cfg.vehicle)
         self.route: RoutePlan | None = None
@@ -85,7 +88,7 @@ class UADLeaderboardAgent(AutonomousAgent):
 
     def run_step(self, input_data: dict, timestamp: float) -> carla.VehicleControl:
         timestamp = float(timestamp)
-        pose = self.sensing.pose(input_data)
+        pose = self.sensing.pose(input_data, timestamp)
         speed = max(self.sensing.speed(input_data), 0.0)  # the agent never reverses
         self.history.append((timestamp, speed, pose[2]))
         if self.raw_log is not None and (
