@@ -4,8 +4,8 @@ The leaderboard (carla-simulator/leaderboard) is not on PyPI, so `uad_agent.py` 
 `leaderboard.autoagents.autonomous_agent` cannot be imported: the tests and a plain Python session
 can then build and step the agent. It has the 1.0 base's constructor and method names (`setup`,
 `sensors`, `run_step`, `destroy`, `set_global_plan`, `track`, `_global_plan`); it has no sensor
-interface and no `__call__` (the leaderboard's tick loop), and `set_global_plan` keeps the plan as
-given where the real one also keeps a downsampled copy (the UAD agent reads the full plan either way).
+interface and no `__call__` (the leaderboard's tick loop), and `set_global_plan` stores the plan as
+given where the real one stores a downsampled copy (the UAD agent reads the full plan it is handed).
 """
 
 from __future__ import annotations
