@@ -1,4 +1,4 @@
-"""Render one sample to a PNG: the six cameras with GT 2D boxes (and ROIs when a labeler is
+"""Render one sample to a PNG: the rig's cameras with GT 2D boxes (and ROIs when a labeler is
 configured), and a BEV panel with the road, actors, ego, GT trajectory (and the BEV mask M).
 
     python scripts/preview.py data=synthetic out=preview.png [split=val index=10] [labels=...]
@@ -18,7 +18,7 @@ from matplotlib.patches import Polygon, Rectangle  # noqa: E402
 from omegaconf import DictConfig  # noqa: E402
 
 from uad.classes import CLASS_TO_GROUP, CLASSES, GROUPS  # noqa: E402
-from uad.data.batch import CAMERA_NAMES, denormalize_images  # noqa: E402
+from uad.data.batch import denormalize_images  # noqa: E402
 from uad.geometry import COMMAND_NAMES  # noqa: E402
 
 GROUP_COLOURS = {"vehicle": "tab:blue", "pedestrian": "tab:red", "barrier": "tab:orange"}
@@ -35,8 +35,11 @@ def draw_cameras(fig, grid, sample):
     images = denormalize_images(sample["images"][-1]).permute(0, 2, 3, 1).numpy()  # (N, H, W, 3)
     boxes = sample["gt_boxes_2d"]
     rois = sample.get("rois")
-    for k, name in enumerate(LAYOUT):
-        cam = CAMERA_NAMES.index(name)
+    names = list(sample["meta"]["camera_names"])
+    # the nuScenes layout (fronts on top) for the cameras it names, then the rig's others in its order
+    order = [n for n in LAYOUT if n in names] + [n for n in names if n not in LAYOUT]
+    for k, name in enumerate(order):
+        cam = names.index(name)
         ax = fig.add_subplot(grid[k // 3, k % 3])
         ax.imshow(images[cam])
         for box, label, vis in zip(
@@ -118,7 +121,8 @@ def main(cfg: DictConfig) -> None:
     dataset = datamodule.dataset(role)
     sample = dataset[int(cfg.index)]
     fig = plt.figure(figsize=(13, 4.2), dpi=150)
-    grid = fig.add_gridspec(2, 4, width_ratios=[1, 1, 1, 0.75], wspace=0.05, hspace=0.12)
+    rows = max(1, -(-sample["images"].shape[1] // 3))  # three cameras a row
+    grid = fig.add_gridspec(rows, 4, width_ratios=[1, 1, 1, 0.75], wspace=0.05, hspace=0.12)
     draw_cameras(fig, grid, sample)
     draw_bev(fig.add_subplot(grid[:, 3]), sample, dataset, float(cfg.bev_range))
     fig.savefig(cfg.out, bbox_inches="tight")

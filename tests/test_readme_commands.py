@@ -17,6 +17,7 @@ exact command, the table names that test instead of running it twice.
 | `python eval.py ckpt_path=<ckpt or run dir or last> [data=…]` | test_eval_last_checkpoint_reproduces_the_train_time_metrics |
 | `python scripts/pseudo_labels.py data=nuscenes detector=grounding_dino data.dataset.root=…` | test_pseudo_labels_grounding_dino_on_the_nuscenes_fixture |
 | `python scripts/prepare_nuscenes.py --root /data/nuscenes --version v1.0-trainval` | test_prepare_nuscenes_writes_the_index |
+| `python train.py experiment=synthetic data.dataset.rig=stp3` | tests/test_rigs.py::test_four_camera_synthetic_experiment_trains_and_evaluates |
 | `python scripts/preview.py data=synthetic out=preview.png` | test_preview_writes_a_png |
 | `python scripts/benchmark.py mode=latency model=uad_tiny` | test_benchmark_latency_uad_tiny |
 | `python scripts/data_stats.py --split val` | test_data_stats_prints_the_split_statistics |

@@ -15,6 +15,7 @@ dataset:
   require_can_bus: true     # false: without can_bus/, ego_status comes from ego-pose differences
   can_bus_root: null        # parent folder of can_bus/ when it is not under root
   require_map: true         # false: without maps/expansion/, drivable_boundary is empty
+  rig: nuscenes             # which cameras by name (conf/rig/): nuscenes (all 6) | stp3 (4); calibration from nuScenes
   split_map: null           # {train: ..., val: ..., test: ...} official split names for custom installs
 labeler: ${labels}          # PretextLabeler (config group labels/, ROIs from detector/: cached or gt2d)
 batch_size: 1               # per device (the paper: 1 per GPU at 1600x900)

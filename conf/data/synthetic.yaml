@@ -1,5 +1,5 @@
 # The built-in synthetic town (DESIGN.md §4.1): procedural roads, traffic and an ego expert rendered
-# for the nuScenes six-camera rig on the CPU, no download. `python scripts/preview.py data=synthetic`
+# for a camera rig of conf/rig/ (default the nuScenes six) on the CPU, no download. `python scripts/preview.py data=synthetic`
 _target_: uad.data.datamodule.UADDataModule
 dataset:
   _target_: uad.data.synthetic.SyntheticTownDataset
@@ -19,6 +19,7 @@ dataset:
   box_range: 60.0           # GT 3D / 2D boxes for actors within this distance of the ego (m)
   render_range: 100.0       # actors beyond this distance are not drawn (m)
   scene_cache: 64           # simulated scenes kept per worker process (LRU)
+  rig: nuscenes             # cameras (conf/rig/): nuscenes (6) | stp3 (4, the paper's CARLA setting) | a rig YAML path
 labeler: ${labels}          # PretextLabeler (config group labels/) or null: no rois / bev_mask
 batch_size: 4               # training batch size
 val_batch_size: null        # null = batch_size

@@ -10,18 +10,18 @@ import torch  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 from uad.classes import GROUPS  # noqa: E402
-from uad.data.batch import CAMERA_NAMES, denormalize_images  # noqa: E402
+from uad.data.batch import denormalize_images  # noqa: E402
 from uad.geometry import COMMAND_NAMES  # noqa: E402
 
 GROUP_COLOURS = ("tab:orange", "tab:red", "tab:cyan")
 
 
-def draw_cameras(axes, images: torch.Tensor, rois: dict | None) -> None:
-    """images [Ncam, 3, H, W] normalised; rois with boxes in pixels of these images."""
+def draw_cameras(axes, images: torch.Tensor, rois: dict | None, names=None) -> None:
+    """images [Ncam, 3, H, W] normalised; rois with boxes in pixels of these images; names [Ncam]."""
     rgb = denormalize_images(images.float()).permute(0, 2, 3, 1).cpu().numpy()
     for cam, ax in enumerate(axes):
         ax.imshow(rgb[cam])
-        ax.set_title(CAMERA_NAMES[cam], fontsize=7)
+        ax.set_title(names[cam] if names is not None else f"camera {cam}", fontsize=7)
         ax.axis("off")
         if rois is None:
             continue
@@ -65,13 +65,16 @@ def draw_trajectories(ax, pred: torch.Tensor, gt: torch.Tensor, mask: torch.Tens
 
 
 def prediction_figure(batch: dict, outputs: dict, index: int, model):
-    """One validation sample: 6 cameras with ROIs; predicted vs GT objectness; planned vs GT path.
+    """One validation sample: the rig's cameras with ROIs; predicted vs GT objectness; planned vs GT path.
 
     Sector (or cell) values are painted onto the BEV cells they cover: the paper's pseudo-BEV view.
     """
     fig = plt.figure(figsize=(12, 6), dpi=100)
-    cams = [fig.add_subplot(3, 6, i + 1) for i in range(6)]
-    draw_cameras(cams, batch["images"][index, -1], batch["rois"][index] if "rois" in batch else None)
+    n = batch["images"].shape[2]
+    cams = [fig.add_subplot(3, max(n, 6), i + 1) for i in range(n)]  # one row: N cameras (6 slots at least)
+    names = batch["meta"][index].get("camera_names") if "meta" in batch else None
+    rois = batch["rois"][index] if "rois" in batch else None
+    draw_cameras(cams, batch["images"][index, -1], rois, names)
     size, half_range = model.grid.size, model.grid.half_range
     if "objectness" in outputs and "bev_mask" in batch:
         prob = torch.sigmoid(outputs["objectness"][index].float())

@@ -1,6 +1,6 @@
 """What the agent's car senses, as the batch of DESIGN.md §3 with only `MODEL_INPUT_KEYS`.
 
-At every planning tick the six cameras are rendered from the ego's *actual* pose, with the same
+At every planning tick the cameras of the agent's rig are rendered from the ego's *actual* pose, with the same
 renderer, rig, box conventions and 8-bit quantisation as `SyntheticTownDataset`; the queue keeps the
 last `queue_length` ticks (0.5 s apart, oldest first) as in training, and at the start repeats the
 oldest frame it has, as the data do at a scene start. `ego_motion` maps each queued frame into the
@@ -22,17 +22,17 @@ from uad.data import batch as contract
 from uad.data.synthetic import targets
 from uad.data.synthetic.dataset import BUILDING_RANGE, CLASS_STYLE, single_thread
 from uad.data.synthetic.render import BUILDING, FrameScene, Renderer
-from uad.data.synthetic.rig import CameraRig
+from uad.data.synthetic.rig import LIDAR_HEIGHT, CameraRig
 
 
-def frame_scene(world, render_range: float = 100.0) -> FrameScene:
+def frame_scene(world, render_range: float = 100.0, lidar_height: float = LIDAR_HEIGHT) -> FrameScene:
     """The boxes the renderer draws from the ego's current pose (as `SyntheticTownDataset.frame_scene`)."""
     pose = world.ego_pose
     xy, yaw, _ = world.actor_state()
     now = SimpleNamespace(actor_xy=xy[None], actor_yaw=yaw[None], sizes=world.sizes)  # one "keyframe"
-    actors = targets.actor_boxes(now, 0, pose)
+    actors = targets.actor_boxes(now, 0, pose, lidar_height)
     ids = targets.in_range(actors, render_range)
-    buildings = targets.building_boxes(world, pose)
+    buildings = targets.building_boxes(world, pose, lidar_height)
     near = targets.in_range(buildings, BUILDING_RANGE)
     boxes = np.concatenate([actors[ids], buildings[near]])
     colours = np.concatenate([world.colours[ids], world.building_colours[near]])
@@ -50,8 +50,15 @@ def relative_motion(pose: tuple, ref: tuple) -> np.ndarray:
 
 
 class Observer:
-    def __init__(self, image_size, queue_length: int = 2, render: bool = True, render_range: float = 100.0):
-        self.rig = CameraRig(tuple(image_size))
+    def __init__(
+        self,
+        image_size,
+        queue_length: int = 2,
+        render: bool = True,
+        render_range: float = 100.0,
+        rig="nuscenes",
+    ):
+        self.rig = CameraRig(tuple(image_size), rig=rig)
         self.queue_length, self.render, self.render_range = (
             int(queue_length),
             bool(render),
@@ -67,7 +74,9 @@ class Observer:
         images = None
         if self.render:
             with single_thread():
-                rgb = self.renderer.render([frame_scene(world, self.render_range)]).rgb[0]  # (N, 3, H, W)
+                rgb = self.renderer.render(
+                    [frame_scene(world, self.render_range, self.rig.lidar_height)]
+                ).rgb[0]  # (N, 3, H, W)
             rgb_u8 = torch.round(rgb * 255.0).to(torch.uint8)
             self.last_rgb = rgb_u8
             images = contract.normalize_images(rgb_u8.float() / 255.0)

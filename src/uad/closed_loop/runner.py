@@ -121,7 +121,7 @@ def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, re
     statuses, plans = [], []  # per tick, for the departure share (uad.closed_loop.situations)
     start = time.perf_counter()
     world = TownWorld(spec.seed, spec.index, spec.variation, cfg.yield_time)
-    observer = Observer(agent.image_size, agent.queue_length, agent.reads_images, cfg.render_range)
+    observer = Observer(agent.image_size, agent.queue_length, agent.reads_images, cfg.render_range, agent.rig)
     warm = int(round(WARMUP / DT))
     history = {warm - k * cfg.plan_every for k in range(1, agent.queue_length)}  # steps at -0.5 s, -1 s, ...
     for i in range(warm):

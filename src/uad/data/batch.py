@@ -22,7 +22,8 @@ LIST_KEYS = ("rois", "gt_boxes_3d", "gt_boxes_2d", "meta")
 
 # ego_status layout, planning frame: vx, vy (m/s), ax, ay (m/s^2), yaw rate (rad/s), speed (m/s)
 EGO_STATUS_FIELDS = ("vx", "vy", "ax", "ay", "yaw_rate", "speed")
-NUM_CAMERAS = 6
+# the nuScenes six-camera order (its devkit channels): the default rig. The number of cameras of a batch
+# is the data source's rig (DESIGN.md §12), read from its shape and `meta["camera_names"]`, never this
 CAMERA_NAMES = (
     "CAM_FRONT",
     "CAM_FRONT_RIGHT",
@@ -115,8 +116,12 @@ def validate_sample(sample: dict, source: str = "sample") -> None:
                 raise ValueError(
                     f"{source}: key {key!r} has shape {tuple(value.shape)}, expected {shape} {dims}"
                 )
-    if dims["N"] != NUM_CAMERAS:
-        raise ValueError(f"{source}: expected {NUM_CAMERAS} cameras, got {dims['N']}")
+    names = sample["meta"].get("camera_names") if isinstance(sample["meta"], dict) else None
+    if dims["N"] < 1 or (names is not None and len(names) != dims["N"]):
+        raise ValueError(
+            f"{source}: key 'images' holds {dims['N']} cameras but meta['camera_names'] names "
+            f"{None if names is None else len(names)}: {names}"
+        )
     if not torch.isfinite(sample["lidar2img"]).all():
         raise ValueError(f"{source}: key 'lidar2img' holds non-finite values")
     for key, spec in (

@@ -1,7 +1,8 @@
 """A self-contained random batch per `uad.data.batch.SAMPLE_SPEC`, for tests, benchmarks and smoke runs.
 
-The camera rig is a ring of 6 pinhole cameras in the nuScenes order and yaws (FRONT looks along +y),
-so every BEV cell is seen by at least one camera; images are noise, M comes from random boxes and the
+The camera rig is a ring of pinhole cameras with the nuScenes yaws (FRONT looks along +y), by default
+all six in the nuScenes order, so every BEV cell is seen by at least one camera (`cameras` picks a
+subset by name: any rig size the model must handle); images are noise, M comes from random boxes and the
 trajectory is a constant-speed, constant-curvature arc. Deterministic given `seed`.
 """
 
@@ -27,11 +28,11 @@ CAMERA_FOV = {"CAM_BACK": 110.0}  # horizontal field of view; others 70 degrees
 DT = 0.5  # seconds between keyframes
 
 
-def ring_lidar2img(image_hw: tuple[int, int], height: float = -0.3) -> torch.Tensor:
-    """[6, 4, 4] projection from the planning frame (x right, y fwd, z up) to pixels of an H x W image."""
+def ring_lidar2img(image_hw: tuple[int, int], height: float = -0.3, cameras=CAMERA_NAMES) -> torch.Tensor:
+    """[N, 4, 4] projection from the planning frame (x right, y fwd, z up) to pixels of an H x W image."""
     h, w = image_hw
     mats = []
-    for name in CAMERA_NAMES:
+    for name in cameras:
         a = math.radians(90.0 + CAMERA_YAWS[name])
         fwd = torch.tensor([math.cos(a), math.sin(a), 0.0])
         right = torch.tensor([math.sin(a), -math.cos(a), 0.0])
@@ -54,6 +55,7 @@ def example_batch(
     bev_size: int = 50,
     half_range: float = 51.2,
     seed: int = 0,
+    cameras=CAMERA_NAMES,
 ) -> dict:
     """A collated batch with every model input and training target (no eval-only keys)."""
     g = torch.Generator().manual_seed(seed)
@@ -79,8 +81,8 @@ def example_batch(
         boxes[:, 2:4] += torch.tensor([2.0, 1.5])
         masks.append(rasterize_boxes(boxes, grid).to(torch.uint8))
     return {
-        "images": torch.randn(batch_size, queue, len(CAMERA_NAMES), 3, *image_hw, generator=g),
-        "lidar2img": ring_lidar2img(image_hw)[None, None].repeat(batch_size, queue, 1, 1, 1),
+        "images": torch.randn(batch_size, queue, len(cameras), 3, *image_hw, generator=g),
+        "lidar2img": ring_lidar2img(image_hw, cameras=cameras)[None, None].repeat(batch_size, queue, 1, 1, 1),
         "ego_motion": ego_motion,
         "ego_status": ego_status,
         "command": command_from_trajectory(traj, mask),

@@ -2,8 +2,8 @@
 
 The checkpoint stores its model config (`hyper_parameters.model`), so the architecture, the image
 size and whether it reads ego status come from the checkpoint, not from the command line. The queue
-length is the data config of the run that trained it (`config_resolved.yaml` next to its
-checkpoints folder) when that file exists, else `queue_length`.
+length and the camera rig are the data config of the run that trained it (`config_resolved.yaml` next
+to its checkpoints folder) when that file exists, else `queue_length` and the nuScenes rig.
 """
 
 from __future__ import annotations
@@ -19,12 +19,13 @@ from uad.closed_loop.agents.base import Agent
 from uad.data.batch import MODEL_INPUT_KEYS, model_inputs
 
 
-def training_queue_length(ckpt_path: str, default: int) -> int:
+def training_data_value(ckpt_path: str, key: str, default):
+    """`data.dataset.<key>` of the run that trained the checkpoint, or `default`."""
     config = run_dir_of(ckpt_path) / "config_resolved.yaml"
     if not config.is_file():
-        return int(default)
-    value = OmegaConf.select(OmegaConf.load(config), "data.dataset.queue_length")
-    return int(default if value is None else value)
+        return default
+    value = OmegaConf.select(OmegaConf.load(config), f"data.dataset.{key}")
+    return default if value is None else value
 
 
 class UADAgent(Agent):
@@ -52,7 +53,9 @@ class UADAgent(Agent):
                 f"checkpoint {ckpt_path}: model.image_size is null; closed loop needs the camera size"
             )
         self.image_size = (int(size[0]), int(size[1]))
-        self.queue_length = training_queue_length(ckpt_path, queue_length)
+        self.queue_length = int(training_data_value(ckpt_path, "queue_length", queue_length))
+        rig = training_data_value(ckpt_path, "rig", "nuscenes")
+        self.rig = OmegaConf.to_container(rig) if OmegaConf.is_config(rig) else rig
         self.ckpt_path = str(Path(ckpt_path))
         self.title = title or self.title
 

@@ -4,6 +4,8 @@ Everything but the pixels comes from the compact index (index.py), built once by
 `scripts/prepare_nuscenes.py`. A missing index is an error that prints the command that builds it;
 `build_index=true` builds it on the fly instead (with a warning: on v1.0-trainval this loads the
 devkit tables, minutes and several GB of RAM, in every process that starts without an index).
+`rig` picks the cameras by name (default all six; `stp3` reads CAM_FRONT, CAM_FRONT_LEFT,
+CAM_FRONT_RIGHT, CAM_BACK); their calibration always comes from nuScenes, not from the rig file.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import numpy as np
 import torch
 
 from uad.classes import metric_class_mask
-from uad.data.batch import CAMERA_NAMES, NUM_CAMERAS
+from uad.data.batch import CAMERA_NAMES
 from uad.data.nuscenes.errors import (
     NuScenesDataError,
     check_can_bus_dir,
@@ -30,6 +32,7 @@ from uad.data.nuscenes.index_io import default_index_path, load_index, save_inde
 from uad.data.nuscenes.map_boundary import RoadBoundary
 from uad.data.nuscenes.splits import split_scenes
 from uad.data.nuscenes.targets import ego_motion, future_trajectory, gt_boxes, occupancy, queue_frames
+from uad.data.rig import load_rig
 from uad.geometry import command_from_trajectory
 
 _LOADED: dict[tuple, dict] = {}  # train and val datasets of one process share one index in memory
@@ -53,6 +56,7 @@ class NuScenesDataset(torch.utils.data.Dataset):
         build_index: bool = False,
         can_bus_root: str | None = None,
         split_map: dict | None = None,
+        rig="nuscenes",
     ):
         if image_size is None or len(image_size) != 2 or min(int(v) for v in image_size) <= 0:
             raise ValueError(
@@ -61,6 +65,13 @@ class NuScenesDataset(torch.utils.data.Dataset):
             )
         if int(queue_length) < 1:
             raise ValueError(f"nuScenes: queue_length must be >= 1, got {queue_length}")
+        self.camera_names = load_rig(rig).names
+        unknown = [n for n in self.camera_names if n not in CAMERA_NAMES]
+        if unknown:
+            raise NuScenesDataError(
+                f"nuScenes: rig {rig!r} names camera(s) {unknown} that nuScenes does not have ({list(CAMERA_NAMES)})"
+            )
+        self.cams = np.array([CAMERA_NAMES.index(n) for n in self.camera_names])  # index columns used
         self.root = check_layout(root, version)
         self.version, self.split, self.labeler = version, split, labeler
         self.image_size = (int(image_size[0]), int(image_size[1]))
@@ -98,7 +109,7 @@ class NuScenesDataset(torch.utils.data.Dataset):
 
     def _check_index(self, path: Path, can_root: Path, require_can_bus: bool, require_map: bool) -> None:
         meta = self.index["meta"]
-        if self.index["cam_file"].shape[1] != NUM_CAMERAS:
+        if self.index["cam_file"].shape[1] != len(CAMERA_NAMES):
             raise NuScenesDataError(f"nuScenes: index {path} holds {self.index['cam_file'].shape[1]} cameras")
         if require_can_bus and not meta["can_bus_dir_found"]:
             check_can_bus_dir(can_root)
@@ -158,10 +169,17 @@ class NuScenesDataset(torch.utils.data.Dataset):
         frames = queue_frames(k, first, self.queue_length)
         loaded: dict[int, torch.Tensor] = {}
         for f in dict.fromkeys(frames):
-            loaded[f] = load_images([self.root / p.decode() for p in ix["cam_file"][f]], self.image_size)
+            files = ix["cam_file"][f][self.cams]
+            loaded[f] = load_images([self.root / p.decode() for p in files], self.image_size)
+        c = self.cams
         projections = np.stack(
             [
-                lidar2img(ix["cam_intrinsic"][f], ix["cam_from_lidar"][f], ix["cam_size"][f], self.image_size)
+                lidar2img(
+                    ix["cam_intrinsic"][f][c],
+                    ix["cam_from_lidar"][f][c],
+                    ix["cam_size"][f][c],
+                    self.image_size,
+                )
                 for f in frames
             ]
         )  # (Q, N, 4, 4)
@@ -194,8 +212,8 @@ class NuScenesDataset(torch.utils.data.Dataset):
                 "version": self.version,
                 "location": location,
                 "image_size": self.image_size,
-                "camera_names": CAMERA_NAMES,
-                "image_files": [p.decode() for p in ix["cam_file"][k]],
+                "camera_names": self.camera_names,
+                "image_files": [p.decode() for p in ix["cam_file"][k][self.cams]],
                 "ego_status_can_bus": bool(ix["ego_status_can_bus"][k]),
             },
         }

@@ -4,10 +4,13 @@ Index i is (scene i // 40, keyframe i % 40) of the split; a sample is a pure fun
 scene, keyframe). Scenes are simulated on first use and kept per process (each DataLoader worker has
 its own cache, nothing large is pickled to workers); pixels are rendered on demand, optionally cached
 on disk. With a `labeler` the sample also gets `rois` and `bev_mask` (computed after everything else).
+The cameras are a rig of conf/rig/ (`rig`: a name, a rig YAML or its mapping; default the nuScenes six);
+N in `images [Q, N, 3, H, W]` and `meta["camera_names"]` follow it.
 """
 
 from __future__ import annotations
 
+import hashlib
 import time
 from collections import OrderedDict
 from collections.abc import Mapping
@@ -19,6 +22,7 @@ from torch.utils.data import Dataset
 
 from uad.classes import CLASSES, METRIC_CLASSES
 from uad.data import batch as contract
+from uad.data.rig import load_rig
 from uad.data.synthetic import targets
 from uad.data.synthetic.cache import SampleCache
 from uad.data.synthetic.render import (
@@ -76,6 +80,7 @@ class SyntheticTownDataset(Dataset):
         box_range: float = 60.0,
         render_range: float = 100.0,
         scene_cache: int = 64,
+        rig="nuscenes",
     ):
         num_scenes = dict(DEFAULT_SCENES if num_scenes is None else num_scenes)
         seeds = dict(DEFAULT_SEEDS if seeds is None else seeds)
@@ -113,9 +118,11 @@ class SyntheticTownDataset(Dataset):
             float(box_range),
             float(render_range),
         )
-        self.rig = CameraRig(self.image_size)
+        self.rig = CameraRig(self.image_size, rig=rig)
         self.lidar2img = torch.from_numpy(self.rig.lidar2img()).float()
         tag = f"{split}-{self.seed}-{self.image_size[0]}x{self.image_size[1]}-q{self.queue_length}-{occupancy_classes}-r{box_range:g}"
+        if self.rig.rig != load_rig("nuscenes"):  # the default rig keeps the cache tags of earlier runs
+            tag += f"-rig-{self.rig.rig.name}-{hashlib.sha1(repr(self.rig.rig).encode()).hexdigest()[:8]}"
         self.cache = SampleCache(cache_dir, tag) if cache_dir else None
         self.scene_cache = int(scene_cache)
         self._scenes: OrderedDict = OrderedDict()
@@ -197,7 +204,7 @@ class SyntheticTownDataset(Dataset):
         scene = self.scene(scene_index)
         pose = targets.ego_pose(scene, frame)
         traj, mask = targets.trajectory(scene, frame)
-        boxes = targets.actor_boxes(scene, frame, pose)
+        boxes = targets.actor_boxes(scene, frame, pose, self.rig.lidar_height)
         keep = targets.in_range(boxes, self.box_range)
         frames = [max(frame - self.queue_length + 1 + q, 0) for q in range(self.queue_length)]
         step = scene.keyframe_steps[frame]
@@ -219,7 +226,7 @@ class SyntheticTownDataset(Dataset):
                 "timestamp": 0.5 * frame,
                 "split": self.split,
                 "image_size": self.image_size,
-                "camera_names": contract.CAMERA_NAMES,
+                "camera_names": self.rig.names,
                 "queue_frames": tuple(frames),
                 "ego_pose_world": pose,
                 "speed": float(scene.ego_status["speed"][step]),
@@ -257,9 +264,9 @@ class SyntheticTownDataset(Dataset):
         """Boxes the renderer draws at keyframe k (actors in render range, then buildings) and the
         actor id of each actor row."""
         pose = targets.ego_pose(scene, k)
-        actors = targets.actor_boxes(scene, k, pose)
+        actors = targets.actor_boxes(scene, k, pose, self.rig.lidar_height)
         ids = targets.in_range(actors, self.render_range)
-        buildings = targets.building_boxes(scene, pose)
+        buildings = targets.building_boxes(scene, pose, self.rig.lidar_height)
         near = targets.in_range(buildings, BUILDING_RANGE)
         boxes = np.concatenate([actors[ids], buildings[near]])
         colours = np.concatenate([scene.colours[ids], scene.building_colours[near]])

@@ -1,9 +1,9 @@
-"""Vectorised torch ray caster for the six cameras: rgb, depth (camera z) and box-id buffers.
+"""Vectorised torch ray caster for the rig's cameras: rgb, depth (camera z) and box-id buffers.
 
 No Python loop over pixels or boxes: every (view, box) pair whose projected rectangle (see
 `projection.image_rects`) contains pixel centres expands into (pixel, box) ray tests that run as one
 batched slab test; the nearest hit per pixel wins through `scatter_reduce`. The ground plane
-(z = -LIDAR_HEIGHT) is textured from the map raster in world coordinates, boxes are Lambert-shaded
+(z = -rig.lidar_height) is textured from the map raster in world coordinates, boxes are Lambert-shaded
 with a few per-style details (windows, legs, stripes) so that classes look different, the sky is a
 gradient and distance fog blends far surfaces into the horizon. Ray directions have unit camera z,
 so a hit's ray parameter is its depth. Only elementwise ops and order-free reductions are used, so
@@ -20,7 +20,7 @@ import torch
 
 from uad.data.synthetic.map import MapRaster
 from uad.data.synthetic.projection import NEAR, box_corners, image_rects
-from uad.data.synthetic.rig import LIDAR_HEIGHT, CameraRig
+from uad.data.synthetic.rig import CameraRig
 
 PLAIN, VEHICLE, PEDESTRIAN, BARRIER, CONE, BUILDING = range(6)
 GROUND_COLOURS = torch.tensor(
@@ -78,7 +78,7 @@ class Renderer:
         # per-rig constants: rays that reach the ground (and where, in the planning frame), sky, ray length
         down = torch.nonzero(self.dirs[..., 2] < -1e-6)  # (D, 2): camera, pixel
         d, o = self.dirs[down[:, 0], down[:, 1]], self.origins[down[:, 0]]
-        t = (-LIDAR_HEIGHT - o[:, 2]) / d[:, 2]
+        t = (-rig.lidar_height - o[:, 2]) / d[:, 2]
         keep = t < GROUND_LIMIT
         self.ground_ray = down[keep, 0] * (h * w) + down[keep, 1]  # (D,) index into one frame's rays
         self.ground_t, self.ground_xy = t[keep], (o[:, :2] + t[:, None] * d[:, :2])[keep]

@@ -1,7 +1,8 @@
-"""The nuScenes six-camera rig on the town's ego car, in the planning (LiDAR) frame.
+"""A rig of level pinhole cameras on the town's ego car, in the planning (LiDAR) frame.
 
-Mounting positions and yaws follow the nuScenes calibration (converted from the ego frame, x forward
-and y left, to the LiDAR frame: x right, y forward, z up, origin `LIDAR_HEIGHT` above the ground).
+The rig is data (`uad.data.rig`, conf/rig/): mounts in the ego frame (x forward, y left, z up above the
+ground) are converted to the planning frame (x right, y forward, z up, origin at the rig's LiDAR
+mount, `lidar_height` above the ground). The town's simulated ego point *is* that LiDAR origin.
 Cameras are level (no pitch) with square pixels; the principal point is the image centre. Camera axes
 follow OpenCV: x right, y down, z forward. `lidar2img` = intrinsics @ (camera <- LiDAR), 4 x 4, for the
 configured (resized) image size.
@@ -13,36 +14,38 @@ import math
 
 import numpy as np
 
-from uad.data.batch import CAMERA_NAMES
+from uad.data.rig import Rig, load_rig
 
-LIDAR_HEIGHT = 1.84  # metres above the ground (nuScenes LIDAR_TOP)
-LIDAR_FORWARD = 0.94  # LiDAR ahead of the rear axle (nuScenes)
-# name -> (ego x forward, ego y left, z above ground) metres, yaw (deg, left positive), horizontal FOV (deg)
-NUSCENES_MOUNTS = {
-    "CAM_FRONT": ((1.70, 0.016, 1.51), 0.0, 70.0),
-    "CAM_FRONT_RIGHT": ((1.55, -0.49, 1.50), -55.0, 70.0),
-    "CAM_FRONT_LEFT": ((1.52, 0.49, 1.51), 55.0, 70.0),
-    "CAM_BACK": ((0.03, 0.003, 1.57), 180.0, 110.0),
-    "CAM_BACK_LEFT": ((1.04, 0.48, 1.56), 110.0, 70.0),
-    "CAM_BACK_RIGHT": ((1.05, -0.48, 1.56), -110.0, 70.0),
-}
+LIDAR_HEIGHT = 1.84  # metres above the ground of the default rig's LiDAR (nuScenes LIDAR_TOP)
 
 
 class CameraRig:
-    """Six cameras: positions [6, 3] and yaws [6] in the LiDAR frame, FOVs [6], image size (H, W)."""
+    """N cameras: positions [N, 3] and yaws [N] in the LiDAR frame, FOVs [N], image size (H, W).
 
-    def __init__(self, image_size: tuple[int, int], names=CAMERA_NAMES):
+    `rig` is a `uad.data.rig.Rig` or what `load_rig` reads (default: the nuScenes six cameras);
+    `names` keeps a subset of its cameras, in that order."""
+
+    def __init__(self, image_size: tuple[int, int], names=None, rig="nuscenes"):
         h, w = (int(v) for v in image_size)
         if h <= 0 or w <= 0:
             raise ValueError(f"camera rig: image_size must be two positive integers (H, W), got {image_size}")
-        self.image_size, self.names = (h, w), tuple(names)
-        mounts = [NUSCENES_MOUNTS[n] for n in self.names]
-        self.positions = np.array([[-p[1], p[0] - LIDAR_FORWARD, p[2] - LIDAR_HEIGHT] for p, _, _ in mounts])
-        self.yaws = np.deg2rad([m[1] for m in mounts])
-        self.fovs = np.deg2rad([m[2] for m in mounts])
+        self.rig: Rig = load_rig(rig)
+        self.image_size = (h, w)
+        self.names = self.rig.names if names is None else tuple(names)
+        unknown = [n for n in self.names if n not in self.rig.names]
+        if unknown:
+            raise KeyError(
+                f"camera rig {self.rig.name}: no camera(s) {unknown}; it has {list(self.rig.names)}"
+            )
+        mounts = [self.rig.cameras[self.rig.names.index(n)] for n in self.names]
+        lx, ly, lz = self.rig.lidar
+        self.lidar_height = lz
+        self.positions = np.array([[-(m.y - ly), m.x - lx, m.z - lz] for m in mounts])
+        self.yaws = np.deg2rad([m.yaw_deg for m in mounts])
+        self.fovs = np.deg2rad([m.fov_deg for m in mounts])
 
     def intrinsics(self) -> np.ndarray:
-        """[6, 3, 3]: fx = fy = (W / 2) / tan(FOV / 2), principal point at the image centre."""
+        """[N, 3, 3]: fx = fy = (W / 2) / tan(FOV / 2), principal point at the image centre."""
         h, w = self.image_size
         k = np.zeros((len(self.names), 3, 3))
         k[:, 0, 0] = k[:, 1, 1] = (w / 2) / np.tan(self.fovs / 2)
@@ -50,7 +53,7 @@ class CameraRig:
         return k
 
     def rotations(self) -> np.ndarray:
-        """[6, 3, 3] camera -> LiDAR rotations (columns: camera x, y, z axes in the LiDAR frame)."""
+        """[N, 3, 3] camera -> LiDAR rotations (columns: camera x, y, z axes in the LiDAR frame)."""
         c, s = np.cos(self.yaws), np.sin(self.yaws)
         x_axis = np.stack([c, s, np.zeros_like(c)], -1)  # image right
         y_axis = np.tile([0.0, 0.0, -1.0], (len(c), 1))  # image down
@@ -70,7 +73,7 @@ class CameraRig:
         return t
 
     def lidar2img(self) -> np.ndarray:
-        """[6, 4, 4] LiDAR (planning frame) -> homogeneous pixels of the resized image."""
+        """[N, 4, 4] LiDAR (planning frame) -> homogeneous pixels of the resized image."""
         k = np.tile(np.eye(4), (len(self.names), 1, 1))
         k[:, :3, :3] = self.intrinsics()
         return k @ self.lidar2cam()

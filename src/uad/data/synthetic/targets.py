@@ -41,18 +41,19 @@ def to_frame(xy: np.ndarray, pose: tuple) -> np.ndarray:
     )
 
 
-def actor_boxes(scene: Scene, k: int, pose: tuple) -> np.ndarray:
-    """All actors at keyframe k as boxes [A, 7] in the planning frame of `pose`."""
+def actor_boxes(scene: Scene, k: int, pose: tuple, lidar_height: float = LIDAR_HEIGHT) -> np.ndarray:
+    """All actors at keyframe k as boxes [A, 7] in the planning frame of `pose` (its origin
+    `lidar_height` above the ground: the rig's LiDAR)."""
     xy = to_frame(scene.actor_xy[k], pose)
-    z = -LIDAR_HEIGHT + scene.sizes[:, 2:3] / 2
+    z = -lidar_height + scene.sizes[:, 2:3] / 2
     yaw = scene.actor_yaw[k] + math.pi / 2 - pose[2]
     yaw = np.mod(yaw + math.pi, 2 * math.pi) - math.pi
     return np.concatenate([xy, z, scene.sizes, yaw[:, None]], axis=1)
 
 
-def building_boxes(scene: Scene, pose: tuple) -> np.ndarray:
+def building_boxes(scene: Scene, pose: tuple, lidar_height: float = LIDAR_HEIGHT) -> np.ndarray:
     xy = to_frame(scene.buildings[:, :2], pose)
-    z = -LIDAR_HEIGHT + scene.buildings[:, 2:3]
+    z = -lidar_height + scene.buildings[:, 2:3]
     return np.concatenate(
         [xy, z, scene.buildings[:, 3:6], (scene.buildings[:, 6] + math.pi / 2 - pose[2])[:, None]], 1
     )
