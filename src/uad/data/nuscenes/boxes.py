@@ -10,35 +10,13 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from uad.data.poses import quaternion_matrices
+
 # corner signs along (length, width, height); edges join corners that differ in one sign
 _SIGNS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=np.float64)
 _EDGES = np.array(
     [(a, b) for a in range(8) for b in range(a + 1, 8) if np.abs(_SIGNS[a] - _SIGNS[b]).sum() == 2]
 )
-
-
-def rigid_inverse(transform: np.ndarray) -> np.ndarray:
-    """Inverse of rigid transforms [..., 4, 4] (R^T, -R^T t): exact and cheaper than a general inverse."""
-    out = np.zeros_like(transform)
-    rot_t = np.swapaxes(transform[..., :3, :3], -1, -2)
-    out[..., :3, :3] = rot_t
-    out[..., :3, 3] = -(rot_t @ transform[..., :3, 3:4])[..., 0]
-    out[..., 3, 3] = 1.0
-    return out
-
-
-def quaternion_matrices(q: np.ndarray) -> np.ndarray:
-    """Rotation matrices [M, 3, 3] of unit quaternions [M, 4] (w, x, y, z)."""
-    q = q / np.linalg.norm(q, axis=1, keepdims=True)
-    w, x, y, z = q.T
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        axis=1,
-    )
 
 
 def boxes_in_plan(

@@ -16,6 +16,8 @@ from pathlib import Path
 import numpy as np
 from nuscenes.can_bus.can_bus_api import NuScenesCanBus
 
+from uad.data.ego_status import can_ego_status as vectors_ego_status
+from uad.data.ego_status import pose_ego_status
 from uad.data.nuscenes.errors import check_can_bus_dir
 
 
@@ -72,34 +74,5 @@ class EgoStatusReader:
 
 
 def can_ego_status(message: dict, lidar2ego_rot: np.ndarray) -> np.ndarray:
-    """One CAN `pose` message -> [6] in the planning frame (ego-frame vectors rotated by R_lidar2ego^T)."""
-    to_plan = lidar2ego_rot.T
-    vel = to_plan @ np.asarray(message["vel"], dtype=np.float64)
-    acc = to_plan @ np.asarray(message["accel"], dtype=np.float64)
-    omega = to_plan @ np.asarray(message["rotation_rate"], dtype=np.float64)
-    return np.array([vel[0], vel[1], acc[0], acc[1], omega[2], np.hypot(vel[0], vel[1])])
-
-
-def pose_ego_status(times_s: np.ndarray, ego2global: np.ndarray, lidar2global: np.ndarray) -> np.ndarray:
-    """Fallback: finite differences of the ego poses over the keyframes, [K, 6] float64.
-
-    Velocity and acceleration are global-frame derivatives of the ego origin, rotated into each
-    keyframe's planning frame; the yaw rate is the derivative of the unwrapped ego yaw.
-    """
-    count = len(times_s)
-    status = np.zeros((count, 6))
-    if count < 2:
-        return status
-    pos = ego2global[:, :3, 3]
-    vel = np.gradient(pos, times_s, axis=0)  # (K, 3) global
-    acc = np.gradient(vel, times_s, axis=0)
-    yaw = np.unwrap(np.arctan2(ego2global[:, 1, 0], ego2global[:, 0, 0]))
-    yaw_rate = np.gradient(yaw, times_s)
-    to_plan = np.transpose(lidar2global[:, :3, :3], (0, 2, 1))  # (K, 3, 3) global -> planning
-    vel_p = np.einsum("kij,kj->ki", to_plan, vel)
-    acc_p = np.einsum("kij,kj->ki", to_plan, acc)
-    status[:, 0:2] = vel_p[:, :2]
-    status[:, 2:4] = acc_p[:, :2]
-    status[:, 4] = yaw_rate
-    status[:, 5] = np.hypot(vel_p[:, 0], vel_p[:, 1])
-    return status
+    """One CAN `pose` message -> [6] in the planning frame."""
+    return vectors_ego_status(message["vel"], message["accel"], message["rotation_rate"], lidar2ego_rot)

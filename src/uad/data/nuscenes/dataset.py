@@ -18,6 +18,7 @@ import torch
 
 from uad.classes import metric_class_mask
 from uad.data.batch import CAMERA_NAMES
+from uad.data.images import lidar2img
 from uad.data.nuscenes.errors import (
     NuScenesDataError,
     check_can_bus_dir,
@@ -26,7 +27,7 @@ from uad.data.nuscenes.errors import (
     check_map_expansion,
     index_missing,
 )
-from uad.data.nuscenes.images import lidar2img, load_images
+from uad.data.nuscenes.images import load_images
 from uad.data.nuscenes.index import build_index as build_index_arrays
 from uad.data.nuscenes.index_io import default_index_path, load_index, save_index, table_signature
 from uad.data.nuscenes.map_boundary import RoadBoundary

@@ -29,7 +29,6 @@ from tqdm import tqdm
 
 from uad.classes import CLASSES
 from uad.data.batch import CAMERA_NAMES
-from uad.data.nuscenes.boxes import rigid_inverse
 from uad.data.nuscenes.canbus import EgoStatusReader
 from uad.data.nuscenes.errors import (
     NuScenesDataError,
@@ -39,6 +38,7 @@ from uad.data.nuscenes.errors import (
     map_expansion_path,
 )
 from uad.data.nuscenes.map_boundary import extract_road_rings
+from uad.data.poses import rigid_inverse
 
 LIDAR = "LIDAR_TOP"
 

@@ -14,7 +14,7 @@ import numpy as np
 import torch
 
 from uad.data.batch import BOUNDARY_SIZE
-from uad.data.nuscenes.boxes import rigid_inverse
+from uad.data.poses import rigid_inverse
 from uad.geometry import BevGrid, boundary_outline, rasterize_polygons
 
 ROAD_LAYERS = ("road_segment", "lane")

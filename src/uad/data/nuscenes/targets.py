@@ -11,7 +11,8 @@ import numpy as np
 import torch
 
 from uad.data.batch import NUM_FUTURE_STEPS, OCCUPANCY_SIZE
-from uad.data.nuscenes.boxes import box_corners, boxes_in_plan, footprints, project_boxes, rigid_inverse
+from uad.data.nuscenes.boxes import box_corners, boxes_in_plan, footprints, project_boxes
+from uad.data.poses import rigid_inverse
 from uad.geometry import metric_grid, rasterize_boxes
 
 
