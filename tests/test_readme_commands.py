@@ -16,6 +16,10 @@ exact command, the table names that test instead of running it twice.
 | `python scripts/make_tables.py <multirun dir>` | test_make_tables_collects_a_multirun |
 | `python eval.py ckpt_path=<ckpt or run dir or last> [data=…]` | test_eval_last_checkpoint_reproduces_the_train_time_metrics |
 | `python scripts/pseudo_labels.py data=nuscenes detector=grounding_dino data.dataset.root=…` | test_pseudo_labels_grounding_dino_on_the_nuscenes_fixture |
+| `python scripts/export_raw_log.py town --out /data/raw_logs/town [--rig stp3]` | test_export_raw_log_from_the_town |
+| `python scripts/export_raw_log.py nuscenes --root /data/nuscenes --version v1.0-mini --out /data/raw_logs/nus` | test_export_raw_log_from_nuscenes |
+| `python scripts/pseudo_labels.py data=raw_log data.dataset.root=/data/raw_logs/town cache_dir=/data/roi/town` | test_train_on_town_raw_logs_with_cached_grounding_dino_rois |
+| `python train.py data=raw_log data.dataset.root=/data/raw_logs/town detector=cached detector.cache_dir=/data/roi/town` | test_train_on_town_raw_logs_with_cached_grounding_dino_rois |
 | `python scripts/prepare_nuscenes.py --root /data/nuscenes --version v1.0-trainval` | test_prepare_nuscenes_writes_the_index |
 | `python train.py experiment=synthetic data.dataset.rig=stp3` | tests/test_rigs.py::test_four_camera_synthetic_experiment_trains_and_evaluates |
 | `python scripts/preview.py data=synthetic out=preview.png` | test_preview_writes_a_png |
@@ -208,6 +212,72 @@ def test_pseudo_labels_grounding_dino_on_the_nuscenes_fixture(nuscenes_root, tin
     log = ok(run_script([*args, *toy, f"hydra.run.dir={tmp_path / 'run'}"], REPO))
     assert "ROIs / image" in log
     assert len(list((cache / "entries").glob("*.pt"))) == 2 and (cache / "manifest.json").is_file()
+
+
+@pytest.fixture(scope="module")
+def town_raw_logs(tmp_path_factory):
+    """`scripts/export_raw_log.py town` at toy size: (logs folder, printed log)."""
+    out = tmp_path_factory.mktemp("raw_logs") / "town"
+    args = [
+        "--out",
+        str(out),
+        "--split",
+        "val",
+        "--scenes",
+        "0",
+        "--keyframes",
+        "6",
+        "--image-size",
+        "64",
+        "112",
+    ]
+    return out, ok(run_script(["scripts/export_raw_log.py", "town", *args], REPO))
+
+
+@pytest.mark.slow
+def test_export_raw_log_from_the_town(town_raw_logs):
+    out, log = town_raw_logs
+    assert f"wrote {out / 'town-val-0000'} (36 frames)" in log  # 6 keyframes x 6 cameras
+    log_dir = out / "town-val-0000"
+    assert {p.name for p in log_dir.iterdir()} == {"calibration.json", "ego_poses.csv", "can.csv", "cameras"}
+    assert len((log_dir / "ego_poses.csv").read_text().splitlines()) == 1 + 226  # 10 Hz over the scene
+
+
+@pytest.mark.slow
+def test_export_raw_log_from_nuscenes(nuscenes_root, tmp_path):
+    args = ["nuscenes", "--root", str(nuscenes_root), "--version", "v1.0-mini", "--out", str(tmp_path)]
+    log = ok(run_script(["scripts/export_raw_log.py", *args, "--scenes", "scene-0061"], REPO))
+    assert f"wrote {tmp_path / 'scene-0061'} (48 frames)" in log and "1 log(s)" in log  # 8 keyframes x 6
+    jpgs = sorted((tmp_path / "scene-0061" / "cameras" / "CAM_FRONT").iterdir())
+    original = sorted((nuscenes_root / "samples" / "CAM_FRONT").glob("scene-0061-*"))
+    assert [p.read_bytes() for p in jpgs] == [p.read_bytes() for p in original]  # copied byte for byte
+
+
+@pytest.mark.slow
+def test_train_on_town_raw_logs_with_cached_grounding_dino_rois(town_raw_logs, tiny_gdino, tmp_path):
+    """town -> raw log -> GroundingDINO ROI cache -> train and evaluate, with no label on the way."""
+    out, _ = town_raw_logs
+    cache = tmp_path / "roi"
+    data = ["data=raw_log", f"data.dataset.root={out}", "data.num_workers=0"]
+    detect = [
+        "detector=grounding_dino",
+        f"detector.model={tiny_gdino}",
+        "detector.device=cpu",
+        "detector.min_score=0.0",
+    ]
+    args = ["scripts/pseudo_labels.py", *data, *detect, "model.image_size=[64,112]", f"cache_dir={cache}"]
+    log = ok(run_script([*args, f"hydra.run.dir={tmp_path / 'labels'}"], REPO))
+    assert "ROIs / image" in log and len(list((cache / "entries").glob("*.pt"))) == 6
+    toy = [o for o in TINY if not o.startswith("data.dataset.num_scenes")]
+    run = tmp_path / "train"
+    args = ["train.py", *data, "detector=cached", f"detector.cache_dir={cache}", *toy, *ONE_STEP]
+    # the tiny detector's scores are low; a threshold of 0 keeps its ROIs, so M and L_spat get work
+    log = ok(run_script([*args, "labels.conf_threshold=0.0", f"hydra.run.dir={run}"], REPO))
+    ours = read_metrics(run / "metrics.json").rows[MODEL_ROW]
+    assert "NoAvg" in log and ours["noavg/n"] == 1 and ours["noavg/l2_avg"] > 0
+    saved = yaml.safe_load((run / "config_resolved.yaml").read_text())
+    assert saved["data"]["dataset"]["_target_"] == "uad.data.raw_log.RawLogDataset"
+    print(f"raw-log toy run: L2 avg {ours['noavg/l2_avg']:.3f} m on {int(ours['noavg/n'])} val sample")
 
 
 @pytest.mark.slow
