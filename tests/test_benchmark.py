@@ -76,8 +76,16 @@ def test_latency_writes_json(tmp_path, capsys):
     (entry,) = data["entries"]
     check_entry(entry)
     assert entry["theta"] == 4.0 and entry["bev_size"] == 20 and entry["image_size"] == [64, 112]
+    assert entry["cameras"] == 6  # the data config's rig: nuScenes' six
     printed = capsys.readouterr().out
     assert "| Angular Partition |" in printed and "Machine:" in printed
+
+
+def test_latency_follows_the_data_rig(tmp_path):
+    out = tmp_path / "latency.json"
+    run(compose_benchmark("mode=latency", "data.dataset.rig=stp3", "iterations=1", f"out={out}"))
+    (entry,) = load(out)["entries"]
+    assert entry["cameras"] == 4 and entry["modules"]["Backbone"]["n"] == 1
 
 
 def test_latency_bf16_autocast_runs(tmp_path):

@@ -120,6 +120,24 @@ def test_nuscenes_reads_the_stp3_cameras_of_its_six(nuscenes_root):
         NuScenesDataset(nuscenes_root, "v1.0-mini", "train", labeler, image_size=SIZE, rig=rig)
 
 
+def test_closed_loop_observer_senses_the_stp3_rig_as_the_dataset_renders_it():
+    from uad.closed_loop.observation import Observer
+    from uad.closed_loop.world import TownWorld
+    from uad.data.synthetic.simulation import simulate_scene
+
+    scene = simulate_scene(2002, 0)
+    world = TownWorld(2002, 0, reactive=False)
+    for _ in range(scene.keyframe_steps[0]):
+        world.step_as_expert()
+    observer = Observer(SIZE, queue_length=2, rig="stp3")
+    observer.record(world)
+    sample = SyntheticTownDataset("val", None, image_size=SIZE, num_scenes={"val": 1}, rig="stp3")[0]
+    batch = observer.batch(np.zeros(6), 2)
+    assert torch.equal(batch["images"][0], sample["images"]) and torch.equal(
+        batch["lidar2img"][0], sample["lidar2img"]
+    )
+
+
 @pytest.mark.slow
 def test_four_camera_synthetic_experiment_trains_and_evaluates(tmp_path):
     """`python train.py experiment=synthetic data.dataset.rig=stp3` at toy size, in-process."""
@@ -137,6 +155,17 @@ def test_four_camera_synthetic_experiment_trains_and_evaluates(tmp_path):
     assert batch["images"].shape[2] == 4 and batch["meta"][0]["camera_names"] == STP3
     assert math.isfinite(metrics["train/loss"]) and math.isfinite(metrics["eval/noavg/l2_avg"])
     assert (out / "tables.md").is_file() and "NoAvg" in (out / "tables.md").read_text()
+    # closed loop drives the checkpoint with the rig it was trained with (from its run's config)
+    from uad.closed_loop.agents.uad import UADAgent
+    from uad.closed_loop.observation import Observer, ego_status
+    from uad.closed_loop.world import TownWorld
+
+    agent = UADAgent(str(out / "checkpoints" / "last.ckpt"))
+    assert agent.rig == "stp3"
+    observer, world = Observer(agent.image_size, agent.queue_length, rig=agent.rig), TownWorld(2002, 0)
+    observer.record(world)
+    plan = agent.plan(observer.batch(ego_status(world.ego_speed, world.ego_accel, world.ego_yaw_rate), 2))
+    assert observer.last_rgb.shape == (4, 3, *SIZE) and plan.shape == (6, 2) and np.isfinite(plan).all()
     print(
         f"4-camera toy run: train/loss {metrics['train/loss']:.4f}, eval L2 avg {metrics['eval/noavg/l2_avg']:.3f} m"
     )

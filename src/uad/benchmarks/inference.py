@@ -11,6 +11,7 @@ from __future__ import annotations
 import torch
 
 from uad.benchmarks.timing import Clock, PeakMemory, autocast, summarize
+from uad.data.batch import CAMERA_NAMES
 from uad.model import UAD
 from uad.model.example_batch import example_batch
 
@@ -25,10 +26,10 @@ def build_model(model_cfg: dict, device: torch.device) -> UAD:
     return UAD.from_dict(d).to(device).eval()
 
 
-def model_batch(model: UAD, batch_size: int, queue: int, device: torch.device) -> dict:
+def model_batch(model: UAD, batch_size: int, queue: int, device: torch.device, cameras=CAMERA_NAMES) -> dict:
     cfg = model.config
     hw = tuple(cfg.image_size or DEFAULT_IMAGE_SIZE)
-    batch = example_batch(batch_size, queue, hw, cfg.bev_size, cfg.half_range)
+    batch = example_batch(batch_size, queue, hw, cfg.bev_size, cfg.half_range, cameras=cameras)
     return {k: v.to(device) if torch.is_tensor(v) else v for k, v in batch.items()}
 
 
@@ -72,15 +73,17 @@ def latency_entries(
     batch_size: int = 1,
     queue: int = 1,
     precision: str = "32-true",
+    cameras=CAMERA_NAMES,
 ) -> list[dict]:
-    """Row groups of the runtime table, one per config, measured round-robin: iteration i of every
+    """Row groups of the runtime table, one per config, measured round-robin (`cameras`: the rig's
+    names, which set N of the batch): iteration i of every
     config runs before iteration i + 1 of any, so a change of machine load hits all entries alike
     (the growth ratios of a sweep stay meaningful on a shared machine). All models stay resident, so
     each peak memory includes the other entries' weights."""
     if iterations < 1 or warmup < 0:
         raise ValueError(f"iterations={iterations} must be >= 1 and warmup={warmup} >= 0")
     models = [build_model(cfg, device) for cfg in model_cfgs]
-    batches = [model_batch(m, batch_size, queue, device) for m in models]
+    batches = [model_batch(m, batch_size, queue, device, cameras) for m in models]
     times = [{s: [] for s in STAGES} for _ in models]
     peaks = [None] * len(models)
     for it in range(warmup + iterations):
@@ -92,7 +95,8 @@ def latency_entries(
                     times[k][stage].extend(ms)
                 peaks[k] = memory.to_dict() if peaks[k] is None else max(peaks[k], memory.to_dict(), key=_mb)
     return [
-        _entry(model, t, peak, batch_size, queue, precision) for model, t, peak in zip(models, times, peaks)
+        {**_entry(model, t, peak, batch_size, queue, precision), "cameras": len(cameras)}
+        for model, t, peak in zip(models, times, peaks)
     ]
 
 

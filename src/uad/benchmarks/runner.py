@@ -24,6 +24,7 @@ from uad.benchmarks.inference import latency_entries
 from uad.benchmarks.machine import header, machine_info
 from uad.benchmarks.timing import resolve_device
 from uad.benchmarks.training import train_throughput
+from uad.data.rig import load_rig
 
 MODES = ("latency", "scaling", "train", "data")
 # the stages that depend on theta (backbone and BEV encoder do not)
@@ -52,6 +53,7 @@ def _latency(cfg, model_cfg, device, changes: list[dict]) -> list[dict]:
         batch_size=cfg.batch_size,
         queue=cfg.queue,
         precision=str(cfg.precision),
+        cameras=load_rig(OmegaConf.select(cfg, "data.dataset.rig", default="nuscenes")).names,
     )
 
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import yaml
+from omegaconf import OmegaConf
 
 from uad import CONFIG_DIR
 
@@ -52,6 +53,8 @@ def load_rig(spec) -> Rig:
     """A `Rig` from a rig name of conf/rig/ ("nuscenes", "stp3"), a path to a rig YAML, or its mapping."""
     if isinstance(spec, Rig):
         return spec
+    if OmegaConf.is_config(spec):  # a rig mapping inside a Hydra config
+        spec = OmegaConf.to_container(spec, resolve=True)
     if isinstance(spec, Mapping):
         return _parse(dict(spec), "rig mapping")
     text = str(spec)
