@@ -110,9 +110,13 @@ class RawLogDataset(torch.utils.data.Dataset):
         log, k = self.items[index]
         return f"{self.logs[log].name}-{self.keyframes[log].times_us[k]}"
 
+    def _queue(self, k: int) -> list[int]:
+        """Keyframes oldest..current; history before the log's start repeats its first keyframe."""
+        return [max(0, k - self.queue_length + 1 + q) for q in range(self.queue_length)]
+
     def _targets(self, log_id: int, k: int) -> dict:
+        """Everything the ego poses (and CAN) give: ego_motion, ego_status, command, gt_traj (+ mask)."""
         log, keys = self.logs[log_id], self.keyframes[log_id]
-        frames = [max(0, k - self.queue_length + 1 + q) for q in range(self.queue_length)]
         now = keys.lidar2global[k]
         future_us = keys.times_us[k] + self.interval_us * np.arange(1, contract.NUM_FUTURE_STEPS + 1)
         mask = (future_us <= log.pose_us[-1]).astype(np.float64)
@@ -120,28 +124,30 @@ class RawLogDataset(torch.utils.data.Dataset):
         traj = (rigid_inverse(now)[None] @ future[:, :, 3:])[:, :2, 0] * mask[:, None]
         traj_t, mask_t = torch.from_numpy(traj).float(), torch.from_numpy(mask).float()
         return {
-            "ego_motion": torch.from_numpy(rigid_inverse(now)[None] @ keys.lidar2global[frames]).float(),
+            "ego_motion": torch.from_numpy(
+                rigid_inverse(now)[None] @ keys.lidar2global[self._queue(k)]
+            ).float(),
             "ego_status": torch.from_numpy(self.status[log_id][k]).float(),
             "command": command_from_trajectory(traj_t[None], mask_t[None])[0],
             "gt_traj": traj_t,
             "gt_traj_mask": mask_t,
-        }, frames
+        }
 
     def planning_inputs(self) -> dict[str, torch.Tensor]:
         """Non-camera inputs and trajectories of every keyframe, no images (for `uad.baselines`)."""
-        rows = [self._targets(log, k)[0] for log, k in self.items]
+        rows = [self._targets(log, k) for log, k in self.items]
         return {key: torch.stack([r[key] for r in rows]) for key in rows[0]}
 
     def __getitem__(self, index: int) -> dict:
         log_id, k = self.items[index]
         log, keys = self.logs[log_id], self.keyframes[log_id]
-        sample, frames = self._targets(log_id, k)
+        sample, frames = self._targets(log_id, k), self._queue(k)
         sizes = np.array([c.size for c in log.cameras])
         intrinsic = np.stack([c.intrinsic for c in log.cameras])
+        # each queued frame projects from its own planning frame, as nuScenes (ego_motion aligns them)
         projections = np.stack(
             [lidar2img(intrinsic, keys.cam_from_lidar[f], sizes, self.image_size) for f in frames]
-        )
-        # history frames project from their own planning frame (as nuScenes): cam_from_lidar of frame f
+        )  # (Q, N, 4, 4)
         sample["images"] = torch.stack([self._load(keys.files[f]) for f in frames])  # (Q, N, 3, H, W)
         sample["lidar2img"] = torch.from_numpy(projections).float()
         sample["occupancy"] = torch.zeros(
