@@ -294,6 +294,11 @@ def test_preview_writes_a_png(tmp_path):
     ok(run_script(["scripts/preview.py", "data=synthetic", f"out={out}"], REPO))
     with Image.open(out) as png:
         assert png.width > 400 and png.height > 200  # six camera panels and the BEV panel
+    four = tmp_path / "preview_stp3.png"  # the ST-P3 rig: four camera panels
+    log = ok(
+        run_script(["scripts/preview.py", "data=synthetic", "data.dataset.rig=stp3", f"out={four}"], REPO)
+    )
+    assert f"wrote {four}" in log and four.is_file()
 
 
 @pytest.mark.slow
