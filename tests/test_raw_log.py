@@ -106,6 +106,21 @@ def test_pose_interpolation_is_linear_and_slerp_between_poses():
     assert np.allclose(pose_matrices(np.zeros(3), matrix_quaternion(rot))[0, :3, :3], rot)
 
 
+def test_faster_cameras_are_thinned_to_keyframes_and_matched_within_the_tolerance(town_log, tmp_path):
+    """A 10 Hz reference camera keeps every 5th frame; another camera 20 ms late still matches."""
+    log = shutil.copytree(town_log, tmp_path / "logs" / town_log.name)
+    front, back = log / "cameras" / "CAM_FRONT", log / "cameras" / "CAM_BACK"
+    stamps = sorted(int(p.stem) for p in front.iterdir())
+    for t in stamps:
+        for extra in range(100_000, 500_000, 100_000):  # frames between the keyframes
+            shutil.copyfile(front / f"{t}.png", front / f"{t + extra}.png")
+        (back / f"{t}.png").rename(back / f"{t + 20_000}.png")
+    raw = RawLogDataset(log.parent, "val", image_size=SIZE)
+    assert [int(t) for t in raw.keyframes[0].times_us] == stamps
+    meta = raw[1]["meta"]
+    assert meta["frame_timestamps_us"][3] == stamps[1] + 20_000 and meta["timestamp"] == stamps[1] * 1e-6
+
+
 # ---- bad logs: each names the file and the field, row or camera -----------------------------------
 
 
@@ -154,6 +169,11 @@ def test_missing_field_and_column_are_named(log):
     with pytest.raises(
         RawLogError,
         match=r"field 'cameras\[1\] \(CAM_FRONT_RIGHT\).intrinsics' must be a finite array of shape \(3, 3\)",
+    ):
+        _open(log)
+    _calibration(log, lambda d: d["cameras"][0].update(translation=[1.0, float("nan"), 1.5]))
+    with pytest.raises(
+        RawLogError, match=r"field 'cameras\[0\] \(CAM_FRONT\).translation' must be a finite array"
     ):
         _open(log)
     _calibration(log, lambda d: d.pop("planning_frame"))
