@@ -1,5 +1,5 @@
-"""The synthetic town (DESIGN.md §4.1): a procedural, deterministic driving world rendered for the
-nuScenes camera rig, so the whole pipeline runs on a CPU without a download.
+"""The synthetic town (DESIGN.md §4.1): a procedural, deterministic driving world rendered for a camera
+rig of conf/rig/ (the nuScenes six by default), so the whole pipeline runs on a CPU without a download.
 
 Components, one per file: `roads` (network, lanes, routes), `map` (road polygons, map raster),
 `buildings`, `actors` (classes, sizes, colours), `spawn` (who starts where), `pedestrians`,
