@@ -21,10 +21,10 @@ carla = pytest.importorskip(
 from carla_helpers import carla_compass, carla_to_gps, left_turn_plan  # noqa: E402
 from train_helpers import REPO, tiny_checkpoint  # noqa: E402
 from uad.carla.base_agent import AutonomousAgent  # noqa: E402
-from uad.carla.sensor_rig import Rig  # noqa: E402
 from uad.carla.uad_agent import UADLeaderboardAgent, get_entry_point  # noqa: E402
 from uad.closed_loop.agents import Agent  # noqa: E402
 from uad.data.batch import MODEL_INPUT_KEYS, SAMPLE_SPEC, denormalize_images  # noqa: E402
+from uad.data.rig import load_rig  # noqa: E402
 
 AGENT_FILE = REPO / "src" / "uad" / "carla" / "uad_agent.py"
 
@@ -192,7 +192,7 @@ def test_bad_agent_config_names_the_path_and_the_sensor(ckpt, tmp_path):
     ):
         stp3.run_step(data, 0.05)
     config.write_text(f"ckpt_path: {ckpt}\nrig: {tmp_path / 'none.yaml'}\n")
-    with pytest.raises(FileNotFoundError, match=f"no file {tmp_path / 'none.yaml'}"):
+    with pytest.raises(FileNotFoundError, match=f"no rig file {tmp_path / 'none.yaml'}"):
         UADLeaderboardAgent(str(config))
 
 
@@ -297,7 +297,7 @@ def test_raw_log_writes_frames_and_poses_a_data_source_can_align(ckpt, tmp_path)
             (2.0, 10.0 * ln["timestamp"], math.pi / 2), abs=1e-3
         )
         assert ln["speed"] == 10.0 and len(ln["gnss"]) == 3 and len(ln["accelerometer"]) == 3
-    assert Rig.load(str(root / "rig.yaml")) == Rig.load("stp3")  # the calibration travels with the log
+    assert load_rig(str(root / "rig.yaml")) == load_rig("stp3")  # the calibration travels with the log
     for name in images:
         files = sorted((root / "cameras" / name).iterdir())
         assert [f.name for f in files] == ["000000.jpg", "000001.jpg", "000002.jpg"]

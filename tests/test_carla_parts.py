@@ -16,7 +16,8 @@ from uad import CONFIG_DIR
 from uad.carla.agent_config import CarlaAgentConfig, load_agent_config
 from uad.carla.global_plan import RoutePlan, road_option_command
 from uad.carla.gnss import PositionFilter, compass_to_yaw, gps_to_xy
-from uad.carla.sensor_rig import Rig
+from uad.carla.sensor_rig import lidar2img
+from uad.data.rig import load_rig
 from uad.data.synthetic.targets import to_frame
 
 
@@ -137,10 +138,10 @@ def test_route_command_announces_the_manoeuvre_within_the_lookahead():
 
 
 def test_rig_as_sensors_and_lidar2img_from_the_config_file(tmp_path):
-    rig = Rig.load("stp3")
+    rig = load_rig("stp3")
     raw = yaml.safe_load((Path(CONFIG_DIR) / "rig" / "stp3.yaml").read_text())
-    assert rig.names == [c["name"] for c in raw["cameras"]]
-    k = rig.lidar2img((64, 112))  # (4, 4, 4)
+    assert list(rig.names) == [c["name"] for c in raw["cameras"]]
+    k = lidar2img(rig, (64, 112))  # (4, 4, 4)
     front, left, right, back = (
         rig.names.index(n) for n in ("CAM_FRONT", "CAM_FRONT_LEFT", "CAM_FRONT_RIGHT", "CAM_BACK")
     )
@@ -161,16 +162,23 @@ def test_rig_as_sensors_and_lidar2img_from_the_config_file(tmp_path):
     # the horizontal FOV edge: 50 degrees off the axis lands on the image border
     b = math.radians(50.0)
     assert pixel(front, (20 * math.tan(b), 20.0, 0.0))[0] == pytest.approx(112.0)
-    with pytest.raises(FileNotFoundError, match=r"rig 'nope'.*named rigs: \['nuscenes', 'stp3'\]"):
-        Rig.load("nope")
+    with pytest.raises(
+        FileNotFoundError, match=r"no rig file .*nope.yaml .*named rigs: \['nuscenes', 'stp3'\]"
+    ):
+        load_rig("nope")
     text = (Path(CONFIG_DIR) / "rig" / "stp3.yaml").read_text()
     bad = tmp_path / "bad.yaml"
     bad.write_text(text.replace("fov_deg: 100.0, native", "native", 1))
-    with pytest.raises(ValueError, match=f"rig file {bad}: missing or malformed field 'fov_deg'"):
-        Rig.load(str(bad))
+    with pytest.raises(
+        KeyError, match=rf"rig {bad}: camera CAM_FRONT \(cameras\[0\]\) has no field\(s\) \['fov_deg'\]"
+    ):
+        load_rig(str(bad))
     bad.write_text(text.replace("yaw_deg: 60.0", "yaw_deg: .nan"))
-    with pytest.raises(ValueError, match=f"rig file {bad}: camera CAM_FRONT_LEFT has mount .*nan"):
-        Rig.load(str(bad))
+    with pytest.raises(
+        ValueError,
+        match=rf"rig {bad}: camera CAM_FRONT_LEFT \(cameras\[1\]\) yaw_deg must be a finite number, got nan",
+    ):
+        load_rig(str(bad))
 
 
 def test_agent_config_file_is_the_code_default_and_bad_files_name_the_problem(tmp_path):

@@ -37,10 +37,33 @@ def test_bad_rig_files_name_the_field(tmp_path):
     del data["cameras"][2]["fov_deg"]
     path = tmp_path / "rig.yaml"
     path.write_text(yaml.safe_dump(data))
-    with pytest.raises(KeyError, match=r"rig .*rig.yaml: cameras\[2\] has no field\(s\) \['fov_deg'\]"):
+    with pytest.raises(
+        KeyError,
+        match=r"rig .*rig.yaml: camera CAM_FRONT_RIGHT \(cameras\[2\]\) has no field\(s\) \['fov_deg'\]",
+    ):
         load_rig(str(path))
     with pytest.raises(KeyError, match="missing field 'lidar'"):
         load_rig({"cameras": data["cameras"]})
+    # every user of a rig gets the checks of the mounts: finite, 0 < fov < 180, integer sizes
+    good = yaml.safe_load(load_rig.__globals__["RIG_DIR"].joinpath("stp3.yaml").read_text())
+    for field, value, message in [
+        ("x", float("nan"), r"camera CAM_BACK \(cameras\[3\]\) x must be a finite number, got nan"),
+        ("z", float("inf"), r"camera CAM_BACK \(cameras\[3\]\) z must be a finite number, got inf"),
+        ("yaw_deg", "left", r"camera CAM_BACK \(cameras\[3\]\) yaw_deg must be a finite number, got 'left'"),
+        ("fov_deg", 180.0, r"camera CAM_BACK \(cameras\[3\]\) fov_deg must be in \(0, 180\), got 180.0"),
+        ("native_size", [600.5, 800], r"camera CAM_BACK \(cameras\[3\]\) native_size must be \[H, W\]"),
+    ]:
+        bad = yaml.safe_load(yaml.safe_dump(good))
+        bad["cameras"][3][field] = value
+        path.write_text(yaml.safe_dump(bad))
+        with pytest.raises(ValueError, match=rf"rig {path}: {message}"):
+            load_rig(str(path))
+        with pytest.raises(ValueError, match=f"rig rig mapping: {message}"):
+            load_rig(bad)
+    bad = {**good, "lidar": {**good["lidar"], "z": float("nan")}}
+    with pytest.raises(ValueError, match=r"rig rig mapping: lidar z must be a finite number, got nan"):
+        load_rig(bad)
+    assert load_rig(good) == load_rig("stp3")  # a mapping reads as its file
 
 
 def test_town_renders_the_stp3_rig_at_its_lidar_height():

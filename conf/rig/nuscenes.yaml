@@ -1,5 +1,6 @@
 # The nuScenes six-camera rig (CAM_* names and order of the nuScenes devkit), mounted on the ego car.
-# Frame of the mounts: ego frame at the rear axle on the ground, x forward, y left, z up (metres);
+# Frame of the mounts: the ego frame, origin at the vehicle's reference point, here nuScenes' (the ego
+# frame of its calibration: the rear axle on the ground), x forward, y left, z up (metres);
 # yaw in degrees, counter-clockwise (left) positive, 0 = looking forward; cameras are level.
 # fov_deg is the horizontal field of view; native_size [H, W] is the sensor's image size before the
 # data config resizes it (intrinsics follow the resize).

@@ -1,6 +1,8 @@
 # The four-camera CARLA rig of the paper's closed-loop setting (ST-P3: front, front-left, front-right,
-# back). Same frame and fields as conf/rig/nuscenes.yaml: ego frame at the rear axle on the ground,
-# x forward, y left, z up (metres), yaw in degrees counter-clockwise (left) positive, cameras level.
+# back). Same fields as conf/rig/nuscenes.yaml; the ego frame's origin is the vehicle's reference
+# point, here the CARLA vehicle actor's origin (not the rear axle: CAM_BACK at x = -1.6 m sits inside
+# the car from there), x forward, y left, z up (metres), yaw in degrees counter-clockwise (left)
+# positive, cameras level.
 # Mounts and FOVs are this project's choice for a car of CARLA's Lincoln MKZ size (the paper does not
 # list them); a CARLA agent converts them to CARLA's left-handed sensor transforms (y right, yaw right).
 name: stp3

@@ -2,10 +2,10 @@
 
 `uad_agent` (the file the leaderboard loads by path; needs the `carla` client package), `base_agent`
 (the stand-in for the leaderboard's base class when the leaderboard is not on the path),
-`agent_config` (what `--agent-config` names), `sensor_rig` (conf/rig/*.yaml as CARLA sensors and as
-`lidar2img`), `gnss` (GPS and compass -> the agent's world frame), `global_plan` (RoadOption -> our
-command), `sensing` (the sensor dict -> the model batch), `raw_log` (the sensors written as a raw
-log of frames and poses, DESIGN.md §12). The planner is the closed-loop `UADAgent`
+`agent_config` (what `--agent-config` names), `sensor_rig` (a rig of conf/rig/, read by
+`uad.data.rig`, as CARLA sensors and as `lidar2img`), `gnss` (GPS and compass -> the agent's world
+frame), `global_plan` (RoadOption -> our command), `sensing` (the sensor dict -> the model batch),
+`raw_log` (the sensors written as a raw log of frames and poses, DESIGN.md §12). The planner is the closed-loop `UADAgent`
 and the controller the closed-loop `TrajectoryController`: nothing here plans or controls anew.
 
 Commands for a machine with CARLA and the leaderboard: docs/carla.md. Only `uad_agent` imports

@@ -27,7 +27,7 @@ import yaml
 from PIL import Image
 
 from uad.carla.sensing import GNSS_ID, IMU_ID, SPEED_ID, reading
-from uad.carla.sensor_rig import Rig
+from uad.data.rig import Rig
 
 JPEG_QUALITY = 95
 
@@ -47,7 +47,7 @@ class RawLogWriter:
         (self.root / "rig.yaml").write_text(yaml.safe_dump(rig_data, sort_keys=False))
         log = {
             "rig": rig.name,
-            "cameras": rig.names,
+            "cameras": list(rig.names),
             "geo_reference": {"lat": lat_ref, "lon": lon_ref},
             "pose": "planning-frame origin (the rig's lidar): x east, y north (m), yaw counter-clockwise from east (rad)",
             "images": "cameras/<CAM>/<index>.jpg, RGB, native size",

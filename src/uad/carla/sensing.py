@@ -21,9 +21,10 @@ import torch
 from PIL import Image
 
 from uad.carla.gnss import PositionFilter, compass_to_yaw, gps_to_xy
-from uad.carla.sensor_rig import Rig
+from uad.carla.sensor_rig import lidar2img
 from uad.closed_loop.observation import relative_motion
 from uad.data.batch import normalize_images
+from uad.data.rig import Rig
 
 GNSS_ID, IMU_ID, SPEED_ID = "GPS", "IMU", "SPEED"
 
@@ -51,7 +52,7 @@ class SensorBatcher:
         self.rig, self.image_size = rig, (int(image_size[0]), int(image_size[1]))
         self.queue_length, self.lat_ref, self.lon_ref = int(queue_length), float(lat_ref), float(lon_ref)
         self.position = position or PositionFilter(gain=1.0)  # raw GNSS unless given a filter
-        self.lidar2img = torch.from_numpy(rig.lidar2img(self.image_size)).float()  # (N, 4, 4)
+        self.lidar2img = torch.from_numpy(lidar2img(rig, self.image_size)).float()  # (N, 4, 4)
         self.frames: deque = deque(maxlen=self.queue_length)  # (pose, images [N, 3, H, W])
         self.yaw = 0.0  # last valid compass heading (CARLA's compass can read NaN on the first ticks)
 

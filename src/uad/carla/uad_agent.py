@@ -31,11 +31,12 @@ from uad.carla.global_plan import RoutePlan
 from uad.carla.gnss import PositionFilter
 from uad.carla.raw_log import RawLogWriter
 from uad.carla.sensing import GNSS_ID, IMU_ID, SPEED_ID, SensorBatcher
-from uad.carla.sensor_rig import Rig
+from uad.carla.sensor_rig import camera_sensors, lidar_mount
 from uad.closed_loop.agents.uad import UADAgent
 from uad.closed_loop.controller import TrajectoryController
 from uad.closed_loop.observation import ego_status
 from uad.closed_loop.runner import check_plan, to_world
+from uad.data.rig import load_rig
 from uad.data.synthetic.targets import to_frame
 from uad.geometry import STRAIGHT
 
@@ -56,7 +57,7 @@ class UADLeaderboardAgent(AutonomousAgent):
     def setup(self, path_to_conf_file: str) -> None:
         self.track = Track.SENSORS
         self.config = cfg = load_agent_config(path_to_conf_file)
-        self.rig = Rig.load(cfg.rig)
+        self.rig = load_rig(cfg.rig)
         device = cfg.device if cfg.device != "auto" else ("cuda" if torch.cuda.is_available() else "cpu")
         self.planner = UADAgent(cfg.ckpt_path, cfg.queue_length, device=device)
         position = PositionFilter(cfg.gnss_gain, cfg.vehicle.rear_axle_offset)
@@ -73,9 +74,9 @@ class UADLeaderboardAgent(AutonomousAgent):
 
     def sensors(self) -> list[dict]:
         """The rig's cameras, and GNSS + IMU at the planning-frame origin, and the speedometer."""
-        mount = self.rig.lidar_mount()
+        mount = lidar_mount(self.rig)
         return [
-            *self.rig.camera_sensors(),
+            *camera_sensors(self.rig),
             {"type": "sensor.other.imu", "id": IMU_ID, **mount, "sensor_tick": 0.05},
             {"type": "sensor.other.gnss", "id": GNSS_ID, **mount, "sensor_tick": 0.01},
             {"type": "sensor.speedometer", "id": SPEED_ID, "reading_frequency": 20},

@@ -1,14 +1,21 @@
 """A camera rig as data (DESIGN.md §12): camera names, mounts and fields of view, read from conf/rig/.
 
 The rig files (`conf/rig/nuscenes.yaml`, `conf/rig/stp3.yaml`, or a user's own) give, per camera, the
-mount in the ego frame (rear axle on the ground: x forward, y left, z up, metres), the yaw (degrees,
-left positive, cameras level), the horizontal field of view and the native image size [H, W], plus
-the LiDAR mount: the origin of the planning frame. The same files are read by the CARLA agent, so this
-module only reads them; a source that renders (the town) turns a `Rig` into projections.
+mount in the ego frame (x forward, y left, z up, metres), the yaw (degrees, left positive, cameras
+level), the horizontal field of view and the native image size [H, W], plus the LiDAR mount: the
+origin of the planning frame. The ego frame's origin is the vehicle's reference point: for nuScenes
+the rear axle on the ground (the ego frame of its calibration); for CARLA the vehicle actor's origin
+(the ST-P3 numbers of `stp3.yaml` assume that: CAM_BACK at x = -1.6 m).
+
+This is the one reader of the rig files: the synthetic town, nuScenes, raw logs, the closed loop and
+the CARLA agent (`uad.carla.sensor_rig` turns a `Rig` into leaderboard sensors and `lidar2img`) all
+load a `Rig` here. Every mount and the LiDAR position must be finite, 0 < fov < 180 and the native
+size positive integers; an error names the file (or "rig mapping") and the camera.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,12 +32,12 @@ CAMERA_FIELDS = ("name", "x", "y", "z", "yaw_deg", "fov_deg", "native_size")
 @dataclass(frozen=True)
 class CameraMount:
     name: str
-    x: float
-    y: float
-    z: float
-    yaw_deg: float
-    fov_deg: float
-    native_size: tuple[int, int]  # (H, W)
+    x: float  # ego frame: forward (m)
+    y: float  # left (m)
+    z: float  # up (m)
+    yaw_deg: float  # counter-clockwise (left) positive, 0 = forward
+    fov_deg: float  # horizontal
+    native_size: tuple[int, int]  # (H, W) the sensor renders
 
 
 @dataclass(frozen=True)
@@ -58,7 +65,8 @@ def load_rig(spec) -> Rig:
     if isinstance(spec, Mapping):
         return _parse(dict(spec), "rig mapping")
     text = str(spec)
-    path = RIG_DIR / f"{text}.yaml" if "/" not in text and not text.endswith(".yaml") else Path(text)
+    is_path = "/" in text or text.endswith((".yaml", ".yml"))
+    path = Path(text) if is_path else RIG_DIR / f"{text}.yaml"
     if not path.is_file():
         raise FileNotFoundError(
             f"rig: no rig file {path} (named rigs: {rig_names()}; or give the path to a rig YAML)"
@@ -69,6 +77,39 @@ def load_rig(spec) -> Rig:
     return _parse(data, str(path))
 
 
+def _number(value, what: str) -> float:
+    """A finite float, or a ValueError naming `what` (the file and the camera or the LiDAR)."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        number = math.nan
+    if isinstance(value, bool) or not math.isfinite(number):
+        raise ValueError(f"{what} must be a finite number, got {value!r}")
+    return number
+
+
+def _camera(cam, i: int, where: str) -> CameraMount:
+    if not isinstance(cam, Mapping):
+        raise ValueError(f"rig {where}: cameras[{i}] must be a mapping of {list(CAMERA_FIELDS)}, got {cam!r}")
+    label = f"camera {cam['name']} (cameras[{i}])" if "name" in cam else f"cameras[{i}]"
+    missing = [f for f in CAMERA_FIELDS if f not in cam]
+    if missing:
+        raise KeyError(f"rig {where}: {label} has no field(s) {missing}")
+    x, y, z, yaw, fov = (
+        _number(cam[f], f"rig {where}: {label} {f}") for f in ("x", "y", "z", "yaw_deg", "fov_deg")
+    )
+    if not 0.0 < fov < 180.0:
+        raise ValueError(f"rig {where}: {label} fov_deg must be in (0, 180), got {cam['fov_deg']}")
+    size = cam["native_size"]
+    try:
+        hw = [_number(v, "native_size") for v in size] if isinstance(size, (list, tuple)) else []
+    except ValueError:
+        hw = []
+    if len(hw) != 2 or not all(v > 0 and v.is_integer() for v in hw):
+        raise ValueError(f"rig {where}: {label} native_size must be [H, W], two integers > 0, got {size!r}")
+    return CameraMount(str(cam["name"]), x, y, z, yaw, fov, native_size=(int(hw[0]), int(hw[1])))
+
+
 def _parse(data: dict, where: str) -> Rig:
     for key in ("lidar", "cameras"):
         if key not in data:
@@ -76,28 +117,15 @@ def _parse(data: dict, where: str) -> Rig:
     cameras = data["cameras"]
     if not isinstance(cameras, list) or not cameras:
         raise ValueError(f"rig {where}: 'cameras' must be a non-empty list, got {cameras!r}")
-    mounts = []
-    for i, cam in enumerate(cameras):
-        missing = [f for f in CAMERA_FIELDS if f not in cam]
-        if missing:
-            raise KeyError(f"rig {where}: cameras[{i}] has no field(s) {missing}")
-        size = tuple(int(v) for v in cam["native_size"])
-        if len(size) != 2 or min(size) <= 0:
-            raise ValueError(f"rig {where}: cameras[{i}].native_size must be [H, W] > 0, got {size}")
-        if not 0.0 < float(cam["fov_deg"]) < 180.0:
-            raise ValueError(f"rig {where}: cameras[{i}].fov_deg must be in (0, 180), got {cam['fov_deg']}")
-        mounts.append(
-            CameraMount(
-                str(cam["name"]),
-                *(float(cam[f]) for f in ("x", "y", "z", "yaw_deg", "fov_deg")),
-                native_size=size,
-            )
-        )
+    mounts = [_camera(cam, i, where) for i, cam in enumerate(cameras)]
     names = [m.name for m in mounts]
     if len(set(names)) != len(names):
         raise ValueError(f"rig {where}: camera names must be unique, got {names}")
     lidar = data["lidar"]
+    if not isinstance(lidar, Mapping):
+        raise ValueError(f"rig {where}: lidar must be a mapping of x, y, z, got {lidar!r}")
     missing = [f for f in ("x", "y", "z") if f not in lidar]
     if missing:
         raise KeyError(f"rig {where}: lidar has no field(s) {missing}")
-    return Rig(str(data.get("name", where)), tuple(mounts), tuple(float(lidar[f]) for f in ("x", "y", "z")))
+    position = tuple(_number(lidar[f], f"rig {where}: lidar {f}") for f in ("x", "y", "z"))
+    return Rig(str(data.get("name", where)), tuple(mounts), position)

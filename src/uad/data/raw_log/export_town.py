@@ -2,9 +2,10 @@
 
 One log per scene: PNG frames of the rig's cameras at the keyframes, the calibration of that rig,
 the ego poses at the simulation's 10 Hz and a can.csv of the expert's velocity, acceleration and yaw
-rate, and nothing else (no boxes, no map). The ego frame is the rear axle on the ground (x forward,
-y left, z up): the town's ego point is the rig's LiDAR, `lidar.x, lidar.y` ahead of it and
-`lidar.z` above. Timestamps are the simulation step times (step x 0.1 s, in microseconds).
+rate, and nothing else (no boxes, no map). The ego frame is the rig's (x forward, y left, z up; its
+origin on the ground at the vehicle's reference point the mounts are given from: nuScenes' rear
+axle, CARLA's actor origin for `stp3`): the town's ego point is the rig's LiDAR, `lidar.x, lidar.y`
+ahead of that origin and `lidar.z` above. Timestamps are the simulation step times (step x 0.1 s, in microseconds).
 """
 
 from __future__ import annotations
