@@ -67,3 +67,22 @@ def test_only_the_launching_process_looks_for_twins(monkeypatch):
     assert run_reuse.is_launching_process()
     monkeypatch.setenv("LOCAL_RANK", "1")
     assert not run_reuse.is_launching_process()
+
+
+def test_an_index_written_by_older_code_still_finds_its_twin(tmp_path):
+    """A run indexed under a key computed by older code (here: any other key) is found by recomputing
+    its config's fingerprint; a spelt-out model default, as a newly added field is, changes nothing."""
+    from omegaconf import OmegaConf
+
+    index, run = tmp_path / "index", tmp_path / "run"
+    cfg = compose_cfg("train", ["experiment=synthetic", "seed=1"], run)
+    run.mkdir()
+    OmegaConf.save(cfg, run / "config_resolved.yaml")
+    (run / "metrics.json").write_text("{}")
+    run_reuse.record_run(index, "written-by-older-code", run)
+    key = run_reuse.fingerprint(cfg, run)
+    assert key != "written-by-older-code" and run_reuse.find_twin(index, key) == run.resolve()
+    assert _key("seed=1", "model.planner.prior=null", output_dir=str(tmp_path / "x")) == _key(
+        "seed=1", output_dir=str(tmp_path / "y")
+    )
+    assert run_reuse.find_twin(index, _key("seed=2")) is None

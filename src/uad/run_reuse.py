@@ -9,13 +9,17 @@ nothing; `scripts/make_tables.py` shows the cell as usual and says "reused from"
 Fingerprint: sha256 of the job's resolved config (`config_resolved.yaml`) without what cannot change a
 result: `COSMETIC` top-level keys (paths, names, tags, loggers, the reuse switch, ckpt_path: a resumed
 run ends where an uninterrupted one does), display-only callbacks and trainer flags, and the job's own
-output directory inside any value. The model node is normalised through `UADConfig` (a row that spells
-out a default, e.g. `detection_head.enabled: false`, equals a config without it). The seed is part of
+output directory inside any value. The model node is normalised through `UADConfig` to the values
+that differ from its defaults (a row that spells out a default, e.g. `detection_head.enabled: false`,
+equals a config without it, and a field added to the code later with a default does not change the
+fingerprint of old runs). The seed is part of
 it: each seed is its own run. Code is not: a twin trained at another git commit is reused unless
 `reuse.same_code=true`; both commits are recorded in `reused.json`.
 
 Index: `<reuse.index_dir>/<fingerprint>.json` (default `${paths.log_dir}/run_index`), written when a run
 has finished its evaluation; an entry whose run directory no longer holds metrics.json is ignored.
+A key not in the index is also looked for by recomputing every indexed run's fingerprint from its
+`config_resolved.yaml` with the current code (an index written by older code still finds its twins).
 Only the launching process looks up twins (DDP child ranks never do, so all ranks agree).
 """
 
@@ -54,8 +58,22 @@ def fingerprint_config(cfg: DictConfig | dict, output_dir: str | Path) -> dict:
     for key in DISPLAY_TRAINER:
         (d.get("trainer") or {}).pop(key, None)
     if isinstance(d.get("model"), dict):
-        d["model"] = UADConfig.from_dict(d["model"]).to_dict()
+        d["model"] = _non_default(UADConfig.from_dict(d["model"]).to_dict(), UADConfig().to_dict())
     return _replace(d, str(Path(output_dir)), OUTPUT)
+
+
+def _non_default(values: dict, defaults: dict) -> dict:
+    """The entries of `values` that differ from `defaults`, recursively (nested dicts)."""
+    out = {}
+    for k, v in values.items():
+        base = defaults.get(k)
+        if isinstance(v, dict) and isinstance(base, dict):
+            v = _non_default(v, base)
+            if v:
+                out[k] = v
+        elif k not in defaults or v != base:
+            out[k] = v
+    return out
 
 
 def fingerprint(cfg: DictConfig | dict, output_dir: str | Path) -> str:
@@ -95,15 +113,26 @@ def is_launching_process() -> bool:
 def find_twin(index_dir: str | Path, key: str, same_code: bool = False) -> Path | None:
     """The run directory of a finished run with fingerprint `key`, or None."""
     entry = Path(index_dir) / f"{key}.json"
-    if not entry.is_file():
-        return None
-    record = json.loads(entry.read_text())
-    run_dir = Path(record["run_dir"])
-    if not (run_dir / "metrics.json").is_file():
-        return None  # stale: the run was moved or deleted
-    if same_code and record.get("commit") != git_commit():
-        return None
-    return run_dir
+    records = [json.loads(entry.read_text())] if entry.is_file() else _recomputed(index_dir, key)
+    for record in records:
+        run_dir = Path(record["run_dir"])
+        if not (run_dir / "metrics.json").is_file():
+            continue  # stale: the run was moved or deleted
+        if same_code and record.get("commit") != git_commit():
+            continue
+        return run_dir
+    return None
+
+
+def _recomputed(index_dir: str | Path, key: str) -> list[dict]:
+    """Index records whose run's config_resolved.yaml has fingerprint `key` under the current code."""
+    found = []
+    for entry in sorted(Path(index_dir).glob("*.json")):
+        record = json.loads(entry.read_text())
+        config = Path(record["run_dir"]) / "config_resolved.yaml"
+        if config.is_file() and fingerprint(OmegaConf.load(config), record["run_dir"]) == key:
+            found.append(record)
+    return found
 
 
 def record_run(index_dir: str | Path, key: str, run_dir: str | Path) -> None:
