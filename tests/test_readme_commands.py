@@ -5,7 +5,9 @@ Hydra overrides or flags only (tiny scene counts, `limit=`, few `iterations`, ou
 checks the exit code and what the command is for: the files it writes and the table it prints. The
 nuScenes commands run on the fixture the tests write (tests/nuscenes_fixture.py), the GroundingDINO
 command on the tiny GroundingDINO of tests/test_labels_cache.py. Where another module already runs the
-exact command, the table names that test instead of running it twice.
+exact command, the table names that test instead of running it twice. The CARLA command needs a CARLA
+server: its tests check the script's setup checks and the evaluator command it builds (a dry run), and
+load the agent file by path as the evaluator does.
 
 | README command | test |
 |---|---|
@@ -16,12 +18,18 @@ exact command, the table names that test instead of running it twice.
 | `python scripts/make_tables.py <multirun dir>` | test_make_tables_collects_a_multirun |
 | `python eval.py ckpt_path=<ckpt or run dir or last> [data=…]` | test_eval_last_checkpoint_reproduces_the_train_time_metrics |
 | `python scripts/pseudo_labels.py data=nuscenes detector=grounding_dino data.dataset.root=…` | test_pseudo_labels_grounding_dino_on_the_nuscenes_fixture |
+| `python scripts/export_raw_log.py town --out /data/raw_logs/town [--rig stp3]` | test_export_raw_log_from_the_town |
+| `python scripts/export_raw_log.py nuscenes --root /data/nuscenes --version v1.0-mini --out /data/raw_logs/nus` | test_export_raw_log_from_nuscenes |
+| `python scripts/pseudo_labels.py data=raw_log data.dataset.root=/data/raw_logs/town cache_dir=/data/roi/town` | test_train_on_town_raw_logs_with_cached_grounding_dino_rois |
+| `python train.py data=raw_log data.dataset.root=/data/raw_logs/town detector=cached detector.cache_dir=/data/roi/town` | test_train_on_town_raw_logs_with_cached_grounding_dino_rois |
 | `python scripts/prepare_nuscenes.py --root /data/nuscenes --version v1.0-trainval` | test_prepare_nuscenes_writes_the_index |
+| `python train.py experiment=synthetic data.dataset.rig=stp3` | tests/test_rigs.py::test_four_camera_synthetic_experiment_trains_and_evaluates |
 | `python scripts/preview.py data=synthetic out=preview.png` | test_preview_writes_a_png |
 | `python scripts/benchmark.py mode=latency model=uad_tiny` | test_benchmark_latency_uad_tiny |
 | `python scripts/data_stats.py --split val` | test_data_stats_prints_the_split_statistics |
 | `python scripts/label_quality.py` | test_label_quality_prints_the_table |
 | `python scripts/baseline_budget.py` | test_baseline_budget_prints_the_table |
+| `scripts/carla_town05.sh <ckpt or run dir> short` | tests/test_carla_parts.py::test_town05_script_checks_its_setup_and_builds_the_leaderboard_command, tests/test_carla_agent.py::test_the_leaderboard_loads_the_agent_file_by_path |
 
 `test_every_readme_command_has_a_test` fails when the README lists a command this table does not
 name, or when the table names a test that does not exist.
@@ -209,6 +217,73 @@ def test_pseudo_labels_grounding_dino_on_the_nuscenes_fixture(nuscenes_root, tin
     assert len(list((cache / "shards").glob("*.json"))) == 1 and (cache / "manifest.json").is_file()
 
 
+@pytest.fixture(scope="module")
+def town_raw_logs(tmp_path_factory):
+    """`scripts/export_raw_log.py town` at toy size: (logs folder, printed log)."""
+    out = tmp_path_factory.mktemp("raw_logs") / "town"
+    args = [
+        "--out",
+        str(out),
+        "--split",
+        "val",
+        "--scenes",
+        "0",
+        "--keyframes",
+        "6",
+        "--image-size",
+        "64",
+        "112",
+    ]
+    return out, ok(run_script(["scripts/export_raw_log.py", "town", *args], REPO))
+
+
+@pytest.mark.slow
+def test_export_raw_log_from_the_town(town_raw_logs):
+    out, log = town_raw_logs
+    assert f"wrote {out / 'town-val-0000'} (36 frames)" in log  # 6 keyframes x 6 cameras
+    log_dir = out / "town-val-0000"
+    assert {p.name for p in log_dir.iterdir()} == {"calibration.json", "ego_poses.csv", "can.csv", "cameras"}
+    assert len((log_dir / "ego_poses.csv").read_text().splitlines()) == 1 + 226  # 10 Hz over the scene
+
+
+@pytest.mark.slow
+def test_export_raw_log_from_nuscenes(nuscenes_root, tmp_path):
+    args = ["nuscenes", "--root", str(nuscenes_root), "--version", "v1.0-mini", "--out", str(tmp_path)]
+    log = ok(run_script(["scripts/export_raw_log.py", *args, "--scenes", "scene-0061"], REPO))
+    assert f"wrote {tmp_path / 'scene-0061'} (48 frames)" in log and "1 log(s)" in log  # 8 keyframes x 6
+    jpgs = sorted((tmp_path / "scene-0061" / "cameras" / "CAM_FRONT").iterdir())
+    original = sorted((nuscenes_root / "samples" / "CAM_FRONT").glob("scene-0061-*"))
+    assert [p.read_bytes() for p in jpgs] == [p.read_bytes() for p in original]  # copied byte for byte
+
+
+@pytest.mark.slow
+def test_train_on_town_raw_logs_with_cached_grounding_dino_rois(town_raw_logs, tiny_gdino, tmp_path):
+    """town -> raw log -> GroundingDINO ROI cache -> train and evaluate, with no label on the way."""
+    out, _ = town_raw_logs
+    cache = tmp_path / "roi"
+    data = ["data=raw_log", f"data.dataset.root={out}", "data.num_workers=0"]
+    detect = [
+        "detector=grounding_dino",
+        f"detector.model={tiny_gdino}",
+        "detector.device=cpu",
+        "detector.min_score=0.0",
+    ]
+    args = ["scripts/pseudo_labels.py", *data, *detect, "model.image_size=[64,112]", f"cache_dir={cache}"]
+    log = ok(run_script([*args, f"hydra.run.dir={tmp_path / 'labels'}"], REPO))
+    shards = [json.loads(p.read_text()) for p in (cache / "shards").glob("*.json")]
+    assert "ROIs / image" in log and sum(m["counts"]["samples"] for m in shards) == 6
+    toy = [o for o in TINY if not o.startswith("data.dataset.num_scenes")]
+    run = tmp_path / "train"
+    args = ["train.py", *data, "detector=cached", f"detector.cache_dir={cache}", *toy, *ONE_STEP]
+    # the tiny detector's scores are low; a threshold of 0 keeps its ROIs, so M and L_spat get work
+    log = ok(run_script([*args, "labels.conf_threshold=0.0", f"hydra.run.dir={run}"], REPO))
+    ours = read_metrics(run / "metrics.json").rows[MODEL_ROW]
+    assert "NoAvg" in log and ours["noavg/n"] == 1 and ours["noavg/l2_avg"] > 0
+    saved = yaml.safe_load((run / "config_resolved.yaml").read_text())
+    assert saved["data"]["dataset"]["_target_"] == "uad.data.raw_log.RawLogDataset"
+    print(f"raw-log toy run: L2 avg {ours['noavg/l2_avg']:.3f} m on {int(ours['noavg/n'])} val sample")
+
+
 @pytest.mark.slow
 def test_prepare_nuscenes_writes_the_index(nuscenes_root, tmp_path):
     out = tmp_path / "index.npz"
@@ -223,6 +298,11 @@ def test_preview_writes_a_png(tmp_path):
     ok(run_script(["scripts/preview.py", "data=synthetic", f"out={out}"], REPO))
     with Image.open(out) as png:
         assert png.width > 400 and png.height > 200  # six camera panels and the BEV panel
+    four = tmp_path / "preview_stp3.png"  # the ST-P3 rig: four camera panels
+    log = ok(
+        run_script(["scripts/preview.py", "data=synthetic", "data.dataset.rig=stp3", f"out={four}"], REPO)
+    )
+    assert f"wrote {four}" in log and four.is_file()
 
 
 @pytest.mark.slow

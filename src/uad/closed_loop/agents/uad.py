@@ -2,8 +2,9 @@
 
 The checkpoint stores its model config (`hyper_parameters.model`), so the architecture, the image
 size and whether it reads ego status come from the checkpoint, not from the command line. The queue
-length is the data config of the run that trained it (`config_resolved.yaml` next to its
-checkpoints folder) when that file exists, else `queue_length`.
+length and the camera rig are the data config of the run that trained it (`config_resolved.yaml` next
+to its checkpoints folder) when that file exists, else `queue_length` and the nuScenes rig. `device`
+is where the model runs (the town uses the CPU; the CARLA agent a GPU when it has one).
 """
 
 from __future__ import annotations
@@ -19,18 +20,19 @@ from uad.closed_loop.agents.base import Agent
 from uad.data.batch import MODEL_INPUT_KEYS, model_inputs
 
 
-def training_queue_length(ckpt_path: str, default: int) -> int:
+def training_data_value(ckpt_path: str, key: str, default):
+    """`data.dataset.<key>` of the run that trained the checkpoint, or `default`."""
     config = run_dir_of(ckpt_path) / "config_resolved.yaml"
     if not config.is_file():
-        return int(default)
-    value = OmegaConf.select(OmegaConf.load(config), "data.dataset.queue_length")
-    return int(default if value is None else value)
+        return default
+    value = OmegaConf.select(OmegaConf.load(config), f"data.dataset.{key}")
+    return default if value is None else value
 
 
 class UADAgent(Agent):
     name, title, reads = "uad", "UAD (ours)", MODEL_INPUT_KEYS
 
-    def __init__(self, ckpt_path: str, queue_length: int = 2, title: str | None = None):
+    def __init__(self, ckpt_path: str, queue_length: int = 2, title: str | None = None, device: str = "cpu"):
         from uad.model import UAD
 
         ckpt_path = resolve_ckpt_path(str(ckpt_path), "logs", "train", "**")  # a run dir -> its last.ckpt
@@ -46,17 +48,21 @@ class UADAgent(Agent):
         if not state:
             raise KeyError(f"checkpoint {ckpt_path}: state_dict has no 'model.*' weights")
         self.model.load_state_dict(state)
+        self.device = torch.device(device)
+        self.model.to(self.device)
         size = self.model.config.image_size
         if size is None:
             raise ValueError(
                 f"checkpoint {ckpt_path}: model.image_size is null; closed loop needs the camera size"
             )
         self.image_size = (int(size[0]), int(size[1]))
-        self.queue_length = training_queue_length(ckpt_path, queue_length)
+        self.queue_length = int(training_data_value(ckpt_path, "queue_length", queue_length))
+        rig = training_data_value(ckpt_path, "rig", "nuscenes")
+        self.rig = OmegaConf.to_container(rig) if OmegaConf.is_config(rig) else rig
         self.ckpt_path = str(Path(ckpt_path))
         self.title = title or self.title
 
     def plan(self, batch: dict) -> np.ndarray:
         with torch.no_grad():
-            out = self.model(model_inputs(batch))
-        return out["traj"][0].double().numpy()
+            out = self.model({k: v.to(self.device) for k, v in model_inputs(batch).items()})
+        return out["traj"][0].cpu().double().numpy()
