@@ -88,5 +88,7 @@ class BEVEncoder(nn.Module):
                     aligned = align_previous_bev(prev_map, ego_motion[:, t - 1], ego_motion[:, t], self.grid)
                     prev = aligned.flatten(2).transpose(1, 2)  # (B, HW, C)
                 frame_can_bus = None if can_bus is None else can_bus[:, t]
-                prev = self.encode_frame([f[:, t] for f in feats], lidar2img[:, t], image_hw, prev, frame_can_bus)
+                prev = self.encode_frame(
+                    [f[:, t] for f in feats], lidar2img[:, t], image_hw, prev, frame_can_bus
+                )
         return prev.transpose(1, 2).reshape(b, -1, s, s)

@@ -16,7 +16,9 @@ from torch import nn
 # dx, dy (m per 0.5 s), sin and cos-1 of the yaw change, vx, vy (m/s), ax, ay (m/s^2), yaw rate (rad/s), speed
 CAN_BUS_FIELDS = ("dx", "dy", "sin_dyaw", "cos_dyaw_m1", "vx", "vy", "ax", "ay", "yaw_rate", "speed")
 CAN_BUS_SCALE = (5.0, 5.0, 0.2, 0.02, 10.0, 10.0, 3.0, 3.0, 0.5, 10.0)
-EGO_STATUS_SCALE = CAN_BUS_SCALE[4:]  # the ego_status part (vx, vy, ax, ay, yaw rate, speed); the planner uses it too
+EGO_STATUS_SCALE = CAN_BUS_SCALE[
+    4:
+]  # the ego_status part (vx, vy, ax, ay, yaw rate, speed); the planner uses it too
 
 
 def frame_motion(ego_motion: torch.Tensor) -> torch.Tensor:
