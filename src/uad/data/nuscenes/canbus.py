@@ -61,16 +61,22 @@ class EgoStatusReader:
         return status.astype(np.float32), from_can
 
     def _pose_messages(self, scene_name: str) -> list[dict]:
-        if self.api is None:
+        return pose_messages(self.api, scene_name)
+
+
+def pose_messages(api, scene_name: str) -> list[dict]:
+    """The scene's CAN `pose` messages from a devkit `NuScenesCanBus` (None: none); [] for a scene
+    without CAN data (missing file, or one of the devkit's blacklisted scenes)."""
+    if api is None:
+        return []
+    try:
+        return api.get_messages(scene_name, "pose", print_warnings=False)
+    except FileNotFoundError:
+        return []
+    except Exception as err:  # the devkit raises a bare Exception for blacklisted scenes
+        if "does not have any CAN bus data" in str(err):
             return []
-        try:
-            return self.api.get_messages(scene_name, "pose", print_warnings=False)
-        except FileNotFoundError:
-            return []
-        except Exception as err:  # the devkit raises a bare Exception for blacklisted scenes
-            if "does not have any CAN bus data" in str(err):
-                return []
-            raise
+        raise
 
 
 def can_ego_status(message: dict, lidar2ego_rot: np.ndarray) -> np.ndarray:

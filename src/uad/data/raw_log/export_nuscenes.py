@@ -95,18 +95,12 @@ def _export_scene(nusc, root: Path, scene: dict, folder: Path, can) -> Path:
 
 
 def _messages(can, scene_name: str, start_us: int, end_us: int) -> list[dict]:
-    if can is None:
-        return []
-    try:
-        messages = can.get_messages(scene_name, "pose", print_warnings=False)
-    except FileNotFoundError:
-        return []
-    except Exception as err:  # the devkit raises a bare Exception for blacklisted scenes
-        if "does not have any CAN bus data" in str(err):
-            return []
-        raise
+    from uad.data.nuscenes.canbus import pose_messages  # needs the devkit, as the rest of this export
+
     kept = {}
-    for m in messages:  # one message per timestamp, in time order (the reader wants them increasing)
+    for m in pose_messages(
+        can, scene_name
+    ):  # one message per timestamp, in time order (the reader wants them increasing)
         if start_us <= m["utime"] <= end_us:
             kept.setdefault(m["utime"], m)
     return [kept[t] for t in sorted(kept)]
