@@ -8,8 +8,8 @@ lat_ref: 0.0            # the map's geo-reference in degrees (0, 0 for the leade
 lon_ref: 0.0
 gnss_gain: 0.05         # share of each GNSS fix taken per tick, the rest dead reckoning (speedometer + compass); 1 = raw GNSS
 device: auto            # auto = cuda when available, else cpu
-raw_log: null           # a folder: also write the sensors there as a raw log, NNN/ per route (uad.carla.raw_log); relative to this file
-raw_log_interval: 0.1   # s between written ticks (10 Hz)
+raw_log: null           # a folder: also record a raw log (docs/raw_logs.md) there, NNN/ per route (uad.carla.raw_log); relative to this file
+raw_log_interval: 0.1   # s between recorded camera frames (10 Hz); poses and CAN every tick
 vehicle:                # the ego car the controller steers (vehicle.lincoln.mkz2017)
   wheelbase: 2.85       # m
   max_steer: 1.2217     # rad: front-wheel angle at steer = 1 (70 degrees)

@@ -3,7 +3,6 @@ package (its types need no server) and a tiny real UAD checkpoint: sensors from 
 contract, lidar2img against CARLA's own camera transform, the control, and the bad-config errors."""
 
 import importlib
-import json
 import math
 import sys
 from pathlib import Path
@@ -20,11 +19,14 @@ carla = pytest.importorskip(
 
 from carla_helpers import carla_compass, carla_to_gps, left_turn_plan  # noqa: E402
 from train_helpers import REPO, tiny_checkpoint  # noqa: E402
+from uad.carla import raw_log as carla_raw_log  # noqa: E402
 from uad.carla.base_agent import AutonomousAgent  # noqa: E402
+from uad.carla.sensor_rig import lidar2img  # noqa: E402
 from uad.carla.uad_agent import UADLeaderboardAgent, get_entry_point  # noqa: E402
 from uad.closed_loop.agents import Agent  # noqa: E402
 from uad.data.batch import MODEL_INPUT_KEYS, SAMPLE_SPEC, denormalize_images  # noqa: E402
-from uad.data.rig import load_rig  # noqa: E402
+from uad.data.raw_log import RawLogDataset  # noqa: E402
+from uad.data.raw_log.reader import read_log  # noqa: E402
 
 AGENT_FILE = REPO / "src" / "uad" / "carla" / "uad_agent.py"
 
@@ -273,7 +275,10 @@ def test_ego_status_differences_speedometer_and_compass_like_the_town(ckpt):
     assert math.atan2(motion[1, 0], motion[0, 0]) == pytest.approx(-0.1, abs=1e-4)
 
 
-def test_raw_log_writes_frames_and_poses_a_data_source_can_align(ckpt, tmp_path):
+def test_raw_log_is_a_raw_log_that_the_data_source_reads(ckpt, tmp_path, monkeypatch):
+    """4.5 s at 20 Hz driving north at 10 m/s: the recording is a raw log (docs/raw_logs.md) whose
+    keyframes have the agent's calibration, poses, trajectories and ego status."""
+    monkeypatch.setattr(carla_raw_log, "FLUSH_S", 1.0)  # rewrite the tables every 1 s of sim time
     config = tmp_path / "agent.yaml"
     config.write_text(f"ckpt_path: {ckpt}\nraw_log: log\n")  # relative to the YAML's folder
     agent = UADLeaderboardAgent(str(config))
@@ -284,24 +289,55 @@ def test_raw_log_writes_frames_and_poses_a_data_source_can_align(ckpt, tmp_path)
         images[name] = np.stack(
             [ramp, 255 - ramp, np.full((h, w), 60.0 * n), np.full((h, w), 255.0)], -1
         ).astype(np.uint8)
-    for i in range(5):  # 20 Hz ticks, written every 0.1 s: t = 0.05, 0.15, 0.25
+    speed, ticks = 10.0, 90
+    statuses = {}
+    for i in range(ticks):  # the LiDAR (and GNSS) 2 m east, driving north from the origin
         t = 0.05 * (i + 1)
-        agent.run_step(sensor_dict(agent, 100 + i, 2.0, -10.0 * t, -90.0, 10.0, images), t)
-    agent.destroy()
+        agent.run_step(sensor_dict(agent, 100 + i, 2.0, -speed * t, -90.0, speed, images), t)
+        statuses[round(t * 1e6)] = agent.last_batch["ego_status"][0].numpy()
     root = tmp_path / "log" / "000"  # the first route's log
-    lines = [json.loads(line) for line in (root / "ego.jsonl").read_text().splitlines()]
-    assert [ln["index"] for ln in lines] == [0, 1, 2] and [ln["frame"] for ln in lines] == [100, 102, 104]
-    assert [ln["timestamp"] for ln in lines] == pytest.approx([0.05, 0.15, 0.25])
-    for ln in lines:  # the pose: 2 m east, 10 m/s north, facing north
-        assert (ln["x"], ln["y"], ln["yaw"]) == pytest.approx(
-            (2.0, 10.0 * ln["timestamp"], math.pi / 2), abs=1e-3
-        )
-        assert ln["speed"] == 10.0 and len(ln["gnss"]) == 3 and len(ln["accelerometer"]) == 3
-    assert load_rig(str(root / "rig.yaml")) == load_rig("stp3")  # the calibration travels with the log
-    for name in images:
-        files = sorted((root / "cameras" / name).iterdir())
-        assert [f.name for f in files] == ["000000.jpg", "000001.jpg", "000002.jpg"]
-        rgb = np.asarray(Image.open(files[-1]), dtype=np.float64)  # (H, W, 3)
-        assert np.abs(rgb - images[name][..., 2::-1]).mean() < 2.0  # RGB of the BGRA input
-    UADLeaderboardAgent(str(config)).destroy()  # the next route (the leaderboard builds a new agent)
-    assert sorted(p.name for p in (tmp_path / "log").iterdir()) == ["000", "001"]
+    image_size, queue, command = agent.planner.image_size, agent.planner.queue_length, agent.last_command
+    # before close (a crash): the tables of the last flush (t = 4.05 s) are there, and read
+    assert read_log(root).pose_us[-1] == 4_050_000
+    agent.destroy()
+    log = read_log(root)
+    assert sorted(p.name for p in root.iterdir()) == [
+        "calibration.json",
+        "cameras",
+        "can.csv",
+        "ego_poses.csv",
+    ]
+    assert len(log.pose_us) == len(log.can_us) == ticks and log.pose_us[0] == 50_000
+    assert log.frame_us["CAM_FRONT"].tolist() == [50_000 + 100_000 * k for k in range(45)]  # 10 Hz
+    # ego frame = the actor origin: the LiDAR (1.3 m ahead) minus its mount, facing north
+    lx = agent.rig.lidar[0]
+    assert log.pose_xyz[:, :2] == pytest.approx(
+        np.stack([np.full(ticks, 2.0), speed * log.pose_us * 1e-6 - lx], 1), abs=1e-3
+    )
+    rgb = np.asarray(Image.open(log.frame_files["CAM_BACK"][-1]), dtype=np.float64)  # (H, W, 3)
+    assert rgb.shape == (h, w, 3) and np.abs(rgb - images["CAM_BACK"][..., 2::-1]).mean() < 2.0
+
+    ds = RawLogDataset(tmp_path / "log", "train", image_size=image_size, queue_length=queue)
+    assert ds.camera_names == agent.rig.names and len(ds) == 9  # keyframes at 0.05, 0.55, ..., 4.05 s
+    expected = lidar2img(agent.rig, image_size)  # what the agent's batch carries
+    full = 0
+    for index in range(len(ds)):
+        sample = ds[index]
+        stamp = int(ds.keyframes[0].times_us[index])
+        assert stamp == 50_000 + 500_000 * index
+        for q in range(queue):
+            np.testing.assert_allclose(sample["lidar2img"][q].double().numpy(), expected, atol=1e-4, rtol=0)
+        assert sample["meta"]["ego_status_can_bus"]
+        assert sample["ego_status"].numpy() == pytest.approx(statuses[stamp], abs=1e-4)  # [0, v, 0, 0, 0, v]
+        if index:  # the previous keyframe 0.5 s = 5 m behind
+            assert sample["ego_motion"][0, 1, 3].item() == pytest.approx(-5.0, abs=1e-3)
+        mask = sample["gt_traj_mask"].numpy()
+        steps = 0.5 * np.arange(1, 7)
+        straight = np.stack([np.zeros(6), speed * steps], 1) * mask[:, None]
+        assert sample["gt_traj"].numpy() == pytest.approx(straight, abs=1e-3)  # straight ahead at v t
+        if mask.all():
+            full += 1
+            assert sample["command"].item() == command == 2  # STRAIGHT
+    assert full == 3  # keyframes 0.05, 0.55, 1.05 s have the whole 3 s future (poses end at 4.5 s)
+    UADLeaderboardAgent(str(config)).destroy()  # the next route, ended before two ticks: no log
+    assert sorted(p.name for p in (tmp_path / "log").iterdir()) == ["000"]

@@ -5,7 +5,7 @@
 `agent_config` (what `--agent-config` names), `sensor_rig` (a rig of conf/rig/, read by
 `uad.data.rig`, as CARLA sensors and as `lidar2img`), `gnss` (GPS and compass -> the agent's world
 frame), `global_plan` (RoadOption -> our command), `sensing` (the sensor dict -> the model batch),
-`raw_log` (the sensors written as a raw log of frames and poses, DESIGN.md §12). The planner is the closed-loop `UADAgent`
+`raw_log` (the sensors recorded as a raw log, docs/raw_logs.md, that `data=raw_log` reads). The planner is the closed-loop `UADAgent`
 and the controller the closed-loop `TrajectoryController`: nothing here plans or controls anew.
 
 Commands for a machine with CARLA and the leaderboard: docs/carla.md. Only `uad_agent` imports

@@ -41,8 +41,8 @@ class CarlaAgentConfig:
         0.05  # share of each GNSS fix's innovation taken (uad.carla.gnss.PositionFilter); 1 = raw
     )
     device: str = "auto"  # torch device of the model: auto = cuda when available, else cpu
-    raw_log: str | None = None  # a folder: also write the sensors there, NNN/ per route (uad.carla.raw_log)
-    raw_log_interval: float = 0.1  # s between written ticks (10 Hz)
+    raw_log: str | None = None  # a folder: also record a raw log there, NNN/ per route (uad.carla.raw_log)
+    raw_log_interval: float = 0.1  # s between recorded camera frames (10 Hz); poses and CAN every tick
     vehicle: VehicleConfig = field(default_factory=mkz_vehicle)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
 

@@ -1,90 +1,128 @@
-"""A raw log of what the agent's sensors give (DESIGN.md §12): frames per camera and ego poses.
+"""What the agent's sensors give, recorded as a raw log (docs/raw_logs.md) that `data=raw_log` reads.
 
-Written as an unlabeled fleet would record it, so that a raw-log data source can read it later. The
-leaderboard builds a new agent per route, so each writer takes the next free numbered folder
-`<folder>/000`, `001`, ... as its root:
+The leaderboard builds a new agent per route, so each recorder takes the next free numbered folder
+`<folder>/000`, `001`, ... as its log: `<folder>` is a `data.dataset.root` of logs. Written through
+`uad.data.raw_log.writer`, as the town and nuScenes exporters write theirs:
 
-    <root>/log.yaml                  rig name, geo-reference, the frames' conventions, camera names
-    <root>/rig.yaml                  the rig (conf/rig schema): the calibration of these frames
-    <root>/cameras/<CAM>/<i>.jpg     RGB, the camera's native size, i = 000000, 000001, ...
-    <root>/ego.jsonl                 one line per written tick i: timestamp (s), the leaderboard frame,
-                                     pose x, y (m, east / north), yaw (rad, counter-clockwise from
-                                     east) of the planning-frame origin, speed (m/s), and the raw
-                                     GNSS (lat, lon, alt), compass and IMU (accelerometer, gyroscope)
+- `calibration.json` (at the start): the rig's cameras (intrinsics at the native size, camera -> ego
+  from the same mount as `sensor_rig.lidar2img`) and the planning frame (the rig's LiDAR).
+- `ego_poses.csv`, every tick: the ego frame (the vehicle actor's origin, x forward, y left, z up) in
+  the agent's local metric world frame (x east, y north from the map's geo-reference; planar, z = 0),
+  from its GNSS / compass pose estimate of the planning-frame origin (`SensorBatcher.pose`).
+- `can.csv`, every tick: velocity (speedometer, forward), acceleration (IMU accelerometer, gravity
+  included as CARLA reports it) and angular velocity (IMU gyroscope) in the ego frame; the IMU is
+  CARLA's left-handed frame (x forward, y right, z up): y of the acceleration and x, z of the
+  angular velocity change sign.
+- `cameras/<CAM>/<timestamp_us>.jpg`, every `interval` s: RGB at the native size.
 
-The simulator is synchronous, so every camera frame of line i has that line's timestamp. Nothing is
-aligned or resampled here; the data source picks keyframes and builds targets from the poses.
+Timestamps are the simulation time in microseconds (synchronous: every sensor of a tick has the tick's
+time). Poses and CAN rows are buffered and both tables rewritten every `FLUSH_S` of simulation time
+and on `close`, each through a temporary file and a rename, so a crash loses at most the last
+`FLUSH_S` of poses and leaves no half-written table (frames after the last pose are outside the pose
+span and ignored by the reader). A route shorter than two ticks leaves no log.
 """
 
 from __future__ import annotations
 
-import json
-from dataclasses import asdict
+import math
+import os
+import shutil
 from pathlib import Path
 
 import numpy as np
-import yaml
 from PIL import Image
 
-from uad.carla.sensing import GNSS_ID, IMU_ID, SPEED_ID, reading
+from uad.carla.sensing import IMU_ID, SPEED_ID, reading
+from uad.carla.sensor_rig import camera_from_planning, native_intrinsic
+from uad.data.poses import matrix_quaternion, pose_matrices, yaw_quaternion
+from uad.data.raw_log import writer
+from uad.data.raw_log.reader import CAMERAS, CAN, POSES
 from uad.data.rig import Rig
 
 JPEG_QUALITY = 95
+FLUSH_S = 10.0  # s of simulation time between rewrites of ego_poses.csv and can.csv
+PENDING = ".pending"  # folder of the log where a table is written before it is renamed into place
+PLAN_QUATERNION = yaw_quaternion(-math.pi / 2)  # planning frame (x right, y forward) -> ego frame
 
 
-class RawLogWriter:
-    def __init__(self, folder, rig: Rig, lat_ref: float = 0.0, lon_ref: float = 0.0):
-        self.root, self.rig, self.index = new_log_folder(Path(folder)), rig, 0
-        for camera in rig.names:
-            (self.root / "cameras" / camera).mkdir(parents=True, exist_ok=True)
-        rig_data = {
-            "name": rig.name,
-            "lidar": dict(zip("xyz", rig.lidar)),
-            "cameras": [asdict(c) for c in rig.cameras],
-        }
-        for camera in rig_data["cameras"]:
-            camera["native_size"] = list(camera["native_size"])
-        (self.root / "rig.yaml").write_text(yaml.safe_dump(rig_data, sort_keys=False))
-        log = {
-            "rig": rig.name,
-            "cameras": list(rig.names),
-            "geo_reference": {"lat": lat_ref, "lon": lon_ref},
-            "pose": "planning-frame origin (the rig's lidar): x east, y north (m), yaw counter-clockwise from east (rad)",
-            "images": "cameras/<CAM>/<index>.jpg, RGB, native size",
-        }
-        (self.root / "log.yaml").write_text(yaml.safe_dump(log, sort_keys=False))
-        self.ego = (self.root / "ego.jsonl").open("a")
-
-    def write(self, input_data: dict, timestamp: float, pose: tuple, frame=None) -> int:
-        """One tick: every camera's frame and the ego line; returns the tick's index."""
-        for camera in self.rig.names:
-            bgra = np.asarray(reading(input_data, camera))
-            rgb = np.ascontiguousarray(bgra[..., 2::-1])  # (H, W, 3)
-            Image.fromarray(rgb).save(
-                self.root / "cameras" / camera / f"{self.index:06d}.jpg", quality=JPEG_QUALITY
+def calibration(rig: Rig) -> list[dict]:
+    """calibration.json camera records of the rig: camera -> ego = planning -> ego @ camera -> planning."""
+    plan2ego = pose_matrices(np.asarray(rig.lidar, dtype=np.float64), PLAN_QUATERNION)[0]
+    records = []
+    for camera in rig.cameras:
+        cam2ego = plan2ego @ np.linalg.inv(camera_from_planning(camera, rig.lidar))
+        size_wh = camera.native_size[::-1]
+        records.append(
+            writer.camera_record(
+                camera.name,
+                size_wh,
+                native_intrinsic(camera),
+                cam2ego[:3, 3],
+                matrix_quaternion(cam2ego[:3, :3]),
             )
-        gnss = np.asarray(reading(input_data, GNSS_ID), dtype=np.float64)
+        )
+    return records
+
+
+class RawLogRecorder:
+    def __init__(self, folder, rig: Rig, interval: float = 0.1):
+        self.root, self.rig, self.interval = new_log_folder(Path(folder)), rig, float(interval)
+        writer.write_calibration(self.root, calibration(rig), rig.lidar, PLAN_QUATERNION)
+        self.stamps: list[int] = []
+        self.poses: list[list[float]] = []  # x, y, z, qw, qx, qy, qz
+        self.can: list[list[float]] = []  # vx, vy, vz, ax, ay, az, wx, wy, wz
+        self.frame_time: float | None = None
+        self.flush_time: float | None = None
+
+    def write(self, input_data: dict, timestamp: float, pose: tuple) -> None:
+        """One tick: the ego pose and CAN row, and every `interval` the cameras' frames.
+
+        `pose` is the agent's (x east, y north, yaw) of the planning-frame origin (the rig's LiDAR)."""
+        stamp = int(round(float(timestamp) * 1e6))
+        if self.stamps and stamp <= self.stamps[-1]:
+            return  # a repeated tick: the tables need strictly increasing timestamps
+        x, y, yaw = pose
+        lx, ly, _ = self.rig.lidar
+        cos, sin = math.cos(yaw), math.sin(yaw)
+        ego = (x - lx * cos + ly * sin, y - lx * sin - ly * cos)  # the LiDAR is (lx, ly) in the ego frame
+        self.stamps.append(stamp)
+        self.poses.append([*ego, 0.0, *yaw_quaternion(yaw)])
         imu = np.asarray(reading(input_data, IMU_ID), dtype=np.float64)
-        line = {
-            "index": self.index,
-            "timestamp": float(timestamp),
-            "frame": None if frame is None else int(frame),
-            "x": pose[0],
-            "y": pose[1],
-            "yaw": pose[2],
-            "speed": float(reading(input_data, SPEED_ID)["speed"]),
-            "gnss": gnss[:3].tolist(),
-            "compass": float(imu[6]),
-            "accelerometer": imu[:3].tolist(),
-            "gyroscope": imu[3:6].tolist(),
-        }
-        self.ego.write(json.dumps(line) + "\n")
-        self.ego.flush()
-        self.index += 1
-        return self.index - 1
+        speed = float(reading(input_data, SPEED_ID)["speed"])
+        self.can.append([speed, 0.0, 0.0, imu[0], -imu[1], imu[2], -imu[3], imu[4], -imu[5]])
+        if self.frame_time is None or timestamp - self.frame_time >= self.interval - 1e-6:
+            for camera in self.rig.names:
+                bgra = np.asarray(reading(input_data, camera))
+                rgb = np.ascontiguousarray(bgra[..., 2::-1])  # (H, W, 3)
+                Image.fromarray(rgb).save(
+                    writer.frame_path(self.root, camera, stamp, ".jpg"), quality=JPEG_QUALITY
+                )
+            self.frame_time = timestamp
+        if self.flush_time is None:
+            self.flush_time = timestamp
+        elif timestamp - self.flush_time >= FLUSH_S - 1e-6:
+            self.flush()
+            self.flush_time = timestamp
+
+    def flush(self) -> None:
+        """Rewrite ego_poses.csv and can.csv with every tick so far (atomically, by rename)."""
+        if len(self.stamps) < 2:
+            return  # the reader needs two poses
+        pending = self.root / PENDING
+        pending.mkdir(exist_ok=True)
+        values = np.asarray(self.poses)
+        writer.write_poses(pending, self.stamps, values[:, :3], values[:, 3:])
+        can = np.asarray(self.can)
+        writer.write_can(pending, self.stamps, can[:, :3], can[:, 3:6], can[:, 6:])
+        for name in (POSES, CAN):
+            os.replace(pending / name, self.root / name)
 
     def close(self) -> None:
-        self.ego.close()
+        if len(self.stamps) < 2 or not (self.root / CAMERAS).is_dir():
+            shutil.rmtree(self.root)  # too short to be a log the reader accepts
+            return
+        self.flush()
+        shutil.rmtree(self.root / PENDING, ignore_errors=True)
 
 
 def new_log_folder(folder: Path) -> Path:

@@ -49,20 +49,35 @@ def lidar_mount(rig: Rig) -> dict:
 def lidar2img(rig: Rig, image_size: tuple[int, int]) -> np.ndarray:
     """[N, 4, 4] planning frame -> homogeneous pixels of the rig's images resized to image_size (H, W)."""
     h, w = image_size
-    lx, ly, lz = rig.lidar
     out = np.zeros((len(rig.cameras), 4, 4))
     for n, c in enumerate(rig.cameras):
-        a = math.radians(c.yaw_deg)
-        # camera axes (OpenCV: x right, y down, z optical) in the planning frame, as rows
-        rot = np.array([[math.cos(a), math.sin(a), 0.0], [0.0, 0.0, -1.0], [-math.sin(a), math.cos(a), 0.0]])
-        position = np.array([-(c.y - ly), c.x - lx, c.z - lz])  # planning frame: x right, y forward
-        focal = (c.native_size[1] / 2) / math.tan(math.radians(c.fov_deg) / 2)  # native pixels
         k = np.eye(4)
-        k[0, 0], k[1, 1] = focal * w / c.native_size[1], focal * h / c.native_size[0]
-        k[0, 2], k[1, 2] = w / 2, h / 2
-        extrinsic = np.eye(4)
-        extrinsic[:3, :3], extrinsic[:3, 3] = rot, -rot @ position
-        out[n] = k @ extrinsic
+        k[:3, :3] = native_intrinsic(c)
+        k[0] *= w / c.native_size[1]  # corner-aligned: the principal point stays at the centre
+        k[1] *= h / c.native_size[0]
+        out[n] = k @ camera_from_planning(c, rig.lidar)
+    return out
+
+
+def native_intrinsic(camera) -> np.ndarray:
+    """[3, 3] pinhole of the camera at its native size: square pixels, principal point at the centre."""
+    height, width = camera.native_size
+    focal = (width / 2) / math.tan(math.radians(camera.fov_deg) / 2)
+    return np.array([[focal, 0.0, width / 2], [0.0, focal, height / 2], [0.0, 0.0, 1.0]])
+
+
+def camera_from_planning(camera, lidar) -> np.ndarray:
+    """[4, 4] planning frame (x right, y forward, z up, at the LiDAR) -> camera axes (OpenCV: x right,
+    y down, z optical) of a level camera."""
+    a = math.radians(camera.yaw_deg)
+    # camera axes in the planning frame, as rows
+    rot = np.array([[math.cos(a), math.sin(a), 0.0], [0.0, 0.0, -1.0], [-math.sin(a), math.cos(a), 0.0]])
+    lx, ly, lz = lidar
+    position = np.array(
+        [-(camera.y - ly), camera.x - lx, camera.z - lz]
+    )  # planning frame: x right, y forward
+    out = np.eye(4)
+    out[:3, :3], out[:3, 3] = rot, -rot @ position
     return out
 
 

@@ -13,8 +13,9 @@ comes from the global plan (`uad.carla.global_plan`) and the model plans through
 `UADAgent`; between plans the last plan is held in world coordinates and handed to the one
 closed-loop controller re-expressed in the current frame, with its origin and age, as the town does.
 `ego_status` is speed, acceleration and yaw rate by backward differences over the last 0.1 s (the
-town's 10 Hz step) of the speedometer and the compass. With `raw_log` set, the sensors are also
-written as a raw log (`uad.carla.raw_log`) every `raw_log_interval`.
+town's 10 Hz step) of the speedometer and the compass. With `raw_log` set, the agent also records
+a raw log (docs/raw_logs.md, `uad.carla.raw_log`): poses and CAN every tick, camera frames every
+`raw_log_interval`.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ import torch
 from uad.carla.agent_config import load_agent_config
 from uad.carla.global_plan import RoutePlan
 from uad.carla.gnss import PositionFilter
-from uad.carla.raw_log import RawLogWriter
+from uad.carla.raw_log import RawLogRecorder
 from uad.carla.sensing import GNSS_ID, IMU_ID, SPEED_ID, SensorBatcher
 from uad.carla.sensor_rig import camera_sensors, lidar_mount
 from uad.closed_loop.agents.uad import UADAgent
@@ -69,8 +70,7 @@ class UADLeaderboardAgent(AutonomousAgent):
         self.history: deque = deque(maxlen=8)  # (timestamp, speed, yaw) of the last ticks
         self.plan_world = self.plan_origin = self.plan_time = self.last_time = None
         self.last_batch, self.last_command = None, None  # what the model saw last (for logs and tests)
-        self.raw_log = RawLogWriter(cfg.raw_log, self.rig, cfg.lat_ref, cfg.lon_ref) if cfg.raw_log else None
-        self.raw_log_time: float | None = None
+        self.raw_log = RawLogRecorder(cfg.raw_log, self.rig, cfg.raw_log_interval) if cfg.raw_log else None
 
     def sensors(self) -> list[dict]:
         """The rig's cameras, and GNSS + IMU at the planning-frame origin, and the speedometer."""
@@ -92,11 +92,8 @@ class UADLeaderboardAgent(AutonomousAgent):
         pose = self.sensing.pose(input_data, timestamp)
         speed = max(self.sensing.speed(input_data), 0.0)  # the agent never reverses
         self.history.append((timestamp, speed, pose[2]))
-        if self.raw_log is not None and (
-            self.raw_log_time is None or timestamp - self.raw_log_time >= self.config.raw_log_interval - 1e-6
-        ):
-            self.raw_log.write(input_data, timestamp, pose, input_data[GNSS_ID][0])
-            self.raw_log_time = timestamp
+        if self.raw_log is not None:
+            self.raw_log.write(input_data, timestamp, pose)
         if self.plan_time is None or timestamp - self.plan_time >= self.config.plan_interval - 1e-6:
             self.sensing.record(input_data, pose)
             command = self.route.command(pose) if self.route is not None else STRAIGHT
