@@ -25,11 +25,12 @@ NUM_FEATURES = 13  # ego_state_features: 7 motion + 6 ego status
 class EgoStatePrior(nn.Module):
     def __init__(self, num_steps: int):
         super().__init__()
-        self.baseline = EgoStateMLPBaseline(num_steps)
-        with torch.random.fork_rng(
-            devices=[]
-        ):  # fitted, not drawn: the model's other weights stay as without it
-            self.net = self.baseline.build_net(NUM_FEATURES)
+        self.layout = EgoStateMLPBaseline(
+            num_steps
+        )  # the baseline's net and plan parametrisation, never fitted
+        # fitted, not drawn: forking the RNG leaves the model's other weights as without the prior
+        with torch.random.fork_rng(devices=[]):
+            self.net = self.layout.build_net(NUM_FEATURES)
         self.net.requires_grad_(False)
         self.register_buffer("mean", torch.zeros(NUM_FEATURES))
         self.register_buffer("std", torch.ones(NUM_FEATURES))
@@ -37,7 +38,7 @@ class EgoStatePrior(nn.Module):
 
     def fit(self, inputs: dict, seed: int) -> EgoStatePrior:
         """Fit on a split's planning inputs (whole-split tensors, `planning_inputs()` of a data source)."""
-        state = self.baseline.fit(inputs, seed=seed).state_dict()
+        state = EgoStateMLPBaseline(self.layout.num_steps).fit(inputs, seed=seed).state_dict()
         self.net.load_state_dict(state["net"])
         self.mean.copy_(state["mean"])
         self.std.copy_(state["std"])
@@ -58,4 +59,4 @@ class EgoStatePrior(nn.Module):
                 "before training and checkpoints carry it; call model.fit_plan_prior(inputs, seed) first"
             )
         z = (ego_state_features(ego_motion, command, ego_status).float() - self.mean) / self.std  # (B, 13)
-        return self.baseline.plan_of(self.net, z)
+        return self.layout.plan_of(self.net, z)
