@@ -1,14 +1,16 @@
 """What the agent's sensors give, recorded as a raw log (docs/raw_logs.md) that `data=raw_log` reads.
 
-The leaderboard builds a new agent per route, so each recorder takes the next free numbered folder
-`<folder>/000`, `001`, ... as its log: `<folder>` is a `data.dataset.root` of logs. Written through
-`uad.data.raw_log.writer`, as the town and nuScenes exporters write theirs:
+The leaderboard builds a new agent per route (the autopilot collection a recorder per episode), so
+each recorder takes the next free numbered folder `<folder>/000`, `001`, ... as its log: `<folder>`
+is a `data.dataset.root` of logs. Written through `uad.data.raw_log.writer`, as the town and
+nuScenes exporters write theirs:
 
 - `calibration.json` (at the start): the rig's cameras (intrinsics at the native size, camera -> ego
   from the same mount as `sensor_rig.lidar2img`) and the planning frame (the rig's LiDAR).
 - `ego_poses.csv`, every tick: the ego frame (the vehicle actor's origin, x forward, y left, z up) in
-  the agent's local metric world frame (x east, y north from the map's geo-reference; planar, z = 0),
-  from its GNSS / compass pose estimate of the planning-frame origin (`SensorBatcher.pose`).
+  a metric world frame (x east, y north from the map's geo-reference, z up). The agent (`write`)
+  gives its GNSS / compass estimate of the planning-frame origin (`SensorBatcher.pose`; planar,
+  z = 0); the autopilot collection (`write_ego`, `uad.carla.collect`) the simulator's transform.
 - `can.csv`, every tick: velocity (speedometer, forward), acceleration (IMU accelerometer, gravity
   included as CARLA reports it) and angular velocity (IMU gyroscope) in the ego frame; the IMU is
   CARLA's left-handed frame (x forward, y right, z up): y of the acceleration and x, z of the
@@ -75,18 +77,22 @@ class RawLogRecorder:
         self.flush_time: float | None = None
 
     def write(self, input_data: dict, timestamp: float, pose: tuple) -> None:
-        """One tick: the ego pose and CAN row, and every `interval` the cameras' frames.
-
-        `pose` is the agent's (x east, y north, yaw) of the planning-frame origin (the rig's LiDAR)."""
-        stamp = int(round(float(timestamp) * 1e6))
-        if self.stamps and stamp <= self.stamps[-1]:
-            return  # a repeated tick: the tables need strictly increasing timestamps
+        """One tick of the agent: `pose` is its (x east, y north, yaw) of the planning-frame origin
+        (the rig's LiDAR), planar (z = 0)."""
         x, y, yaw = pose
         lx, ly, _ = self.rig.lidar
         cos, sin = math.cos(yaw), math.sin(yaw)
         ego = (x - lx * cos + ly * sin, y - lx * sin - ly * cos)  # the LiDAR is (lx, ly) in the ego frame
+        self.write_ego(input_data, timestamp, (*ego, 0.0), yaw_quaternion(yaw))
+
+    def write_ego(self, input_data: dict, timestamp: float, translation, quaternion) -> None:
+        """One tick: the ego pose (ego frame -> world: translation [3], quaternion w, x, y, z) and the
+        CAN row, and every `interval` the cameras' frames."""
+        stamp = int(round(float(timestamp) * 1e6))
+        if self.stamps and stamp <= self.stamps[-1]:
+            return  # a repeated tick: the tables need strictly increasing timestamps
         self.stamps.append(stamp)
-        self.poses.append([*ego, 0.0, *yaw_quaternion(yaw)])
+        self.poses.append([*(float(v) for v in translation), *(float(v) for v in quaternion)])
         imu = np.asarray(reading(input_data, IMU_ID), dtype=np.float64)
         speed = float(reading(input_data, SPEED_ID)["speed"])
         self.can.append([speed, 0.0, 0.0, imu[0], -imu[1], imu[2], -imu[3], imu[4], -imu[5]])

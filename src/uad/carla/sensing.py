@@ -21,12 +21,10 @@ import torch
 from PIL import Image
 
 from uad.carla.gnss import PositionFilter, compass_to_yaw, gps_to_xy
-from uad.carla.sensor_rig import lidar2img
+from uad.carla.sensor_rig import GNSS_ID, IMU_ID, SPEED_ID, lidar2img
 from uad.closed_loop.observation import relative_motion
 from uad.data.batch import normalize_images
 from uad.data.rig import Rig
-
-GNSS_ID, IMU_ID, SPEED_ID = "GPS", "IMU", "SPEED"
 
 
 def reading(input_data: dict, sensor_id: str):

@@ -25,6 +25,20 @@ import numpy as np
 
 from uad.data.rig import Rig
 
+GNSS_ID, IMU_ID, SPEED_ID = "GPS", "IMU", "SPEED"
+
+
+def rig_sensors(rig: Rig) -> list[dict]:
+    """Leaderboard sensor specs: the rig's cameras, GNSS + IMU at the planning-frame origin, the
+    speedometer. The agent's `sensors()` and the autopilot collection (`uad.carla.collect`) mount these."""
+    mount = lidar_mount(rig)
+    return [
+        *camera_sensors(rig),
+        {"type": "sensor.other.imu", "id": IMU_ID, **mount, "sensor_tick": 0.05},
+        {"type": "sensor.other.gnss", "id": GNSS_ID, **mount, "sensor_tick": 0.01},
+        {"type": "sensor.speedometer", "id": SPEED_ID, "reading_frequency": 20},
+    ]
+
 
 def camera_sensors(rig: Rig) -> list[dict]:
     """Leaderboard sensor specs of the rig's cameras (CARLA frame, degrees, native size)."""

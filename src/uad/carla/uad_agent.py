@@ -31,8 +31,8 @@ from uad.carla.agent_config import load_agent_config
 from uad.carla.global_plan import RoutePlan
 from uad.carla.gnss import PositionFilter
 from uad.carla.raw_log import RawLogRecorder
-from uad.carla.sensing import GNSS_ID, IMU_ID, SPEED_ID, SensorBatcher
-from uad.carla.sensor_rig import camera_sensors, lidar_mount
+from uad.carla.sensing import SensorBatcher
+from uad.carla.sensor_rig import rig_sensors
 from uad.closed_loop.agents.uad import UADAgent
 from uad.closed_loop.controller import TrajectoryController
 from uad.closed_loop.observation import ego_status
@@ -74,13 +74,7 @@ class UADLeaderboardAgent(AutonomousAgent):
 
     def sensors(self) -> list[dict]:
         """The rig's cameras, and GNSS + IMU at the planning-frame origin, and the speedometer."""
-        mount = lidar_mount(self.rig)
-        return [
-            *camera_sensors(self.rig),
-            {"type": "sensor.other.imu", "id": IMU_ID, **mount, "sensor_tick": 0.05},
-            {"type": "sensor.other.gnss", "id": GNSS_ID, **mount, "sensor_tick": 0.01},
-            {"type": "sensor.speedometer", "id": SPEED_ID, "reading_frequency": 20},
-        ]
+        return rig_sensors(self.rig)
 
     def set_global_plan(self, global_plan_gps: list, global_plan_world_coord: list) -> None:
         """The full (not downsampled) GPS route becomes the route the command is read from."""
