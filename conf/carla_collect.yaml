@@ -28,3 +28,6 @@ hydra:
   output_subdir: null    # no .hydra/ folder, no run directory: the logs under `out` are the output
   run:
     dir: .
+  sweep:                 # -m (e.g. town=Town01,Town03): the jobs run one after another into the same `out`,
+    dir: ${out}          # which also receives Hydra's multirun.yaml (the sweep's overrides)
+    subdir: .

@@ -143,12 +143,19 @@ def run_episode(client, world, config, rig, points, order, episode: int) -> list
                 recorder.write_ego(data, max(t, 0.0), *ego_pose(transform))
             frame = world.tick(config.timeout)
     finally:
-        logs = [] if recorder is None else close(recorder, config, episode, spawn)
-        for actor in actors:
-            if actor.type_id.startswith(("sensor.", "controller.ai.walker")):
-                actor.stop()
-        client.apply_batch_sync([carla.command.DestroyActor(a) for a in reversed(actors)], True)
+        try:
+            logs = [] if recorder is None else close(recorder, config, episode, spawn)
+        finally:  # the actors go even when the log cannot be written
+            destroy(client, actors)
     return logs
+
+
+def destroy(client, actors: list) -> None:
+    """Stop the sensors and walker controllers, then destroy everything, newest first."""
+    for actor in actors:
+        if actor.type_id.startswith(("sensor.", "controller.ai.walker")):
+            actor.stop()
+    client.apply_batch_sync([carla.command.DestroyActor(a) for a in reversed(actors)], True)
 
 
 def spawn_ego(world, config, points, order, episode: int):
