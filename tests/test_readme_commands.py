@@ -5,9 +5,10 @@ Hydra overrides or flags only (tiny scene counts, `limit=`, few `iterations`, ou
 checks the exit code and what the command is for: the files it writes and the table it prints. The
 nuScenes commands run on the fixture the tests write (tests/nuscenes_fixture.py), the GroundingDINO
 command on the tiny GroundingDINO of tests/test_labels_cache.py. Where another module already runs the
-exact command, the table names that test instead of running it twice. The CARLA command needs a CARLA
-server: its tests check the script's setup checks and the evaluator command it builds (a dry run), and
-load the agent file by path as the evaluator does.
+exact command, the table names that test instead of running it twice. The CARLA commands need a CARLA
+server: the leaderboard's tests check the script's setup checks and the evaluator command it builds (a
+dry run), and load the agent file by path as the evaluator does; the collection's print its config,
+refuse a bad value and fail fast without a server (its pure parts: tests/test_carla_collect.py).
 
 | README command | test |
 |---|---|
@@ -29,6 +30,7 @@ load the agent file by path as the evaluator does.
 | `python scripts/data_stats.py --split val` | test_data_stats_prints_the_split_statistics |
 | `python scripts/label_quality.py` | test_label_quality_prints_the_table |
 | `python scripts/baseline_budget.py` | test_baseline_budget_prints_the_table |
+| `python scripts/carla_collect.py out=/data/carla_logs [town=Town05 episodes=10]` | test_carla_collect_prints_its_config_and_names_a_missing_server, tests/test_carla_collect.py::test_callback_readings_become_a_raw_log_the_data_source_reads |
 | `scripts/carla_town05.sh <ckpt or run dir> short` | tests/test_carla_parts.py::test_town05_script_checks_its_setup_and_builds_the_leaderboard_command, tests/test_carla_agent.py::test_the_leaderboard_loads_the_agent_file_by_path |
 
 `test_every_readme_command_has_a_test` fails when the README lists a command this table does not
@@ -41,6 +43,7 @@ import json
 import os
 import re
 import shutil
+import socket
 import subprocess
 from pathlib import Path
 
@@ -344,3 +347,25 @@ def test_baseline_budget_prints_the_table():
         "| Ego-state MLP | 5 x 2 | 10 |" in result.stdout
         and "| Ego-state MLP | 20 x 4 | 80 |" in result.stdout
     )
+
+
+@pytest.mark.slow
+def test_carla_collect_prints_its_config_and_names_a_missing_server(tmp_path):
+    """No CARLA server here: the command prints its config, refuses a bad value before connecting, and
+    without a server fails within its timeout naming host:port, leaving nothing under out."""
+    log = ok(
+        run_script(["scripts/carla_collect.py", "out=/data/carla_logs", "town=Town03", "--cfg", "job"], REPO)
+    )
+    config = yaml.safe_load(log)
+    assert config["out"] == "/data/carla_logs" and config["town"] == "Town03" and config["rig"] == "stp3"
+    bad = run_script(["scripts/carla_collect.py", f"out={tmp_path / 'logs'}", "episodes=0"], REPO)
+    assert bad.returncode == 1 and "CARLA collect config: episodes must be >= 1, got 0" in bad.stderr
+    pytest.importorskip("carla", reason="the server check needs the `carla` client package")
+    with socket.socket() as probe:  # a port nothing listens on
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    args = [f"out={tmp_path / 'logs'}", f"port={port}", "tm_port=1", "timeout=1", "episodes=2"]
+    result = run_script(["scripts/carla_collect.py", *args], REPO, timeout=60)
+    assert result.returncode == 1, result.stdout + result.stderr
+    assert f"no CARLA server answered at 127.0.0.1:{port} within 1 s" in result.stderr
+    assert not (tmp_path / "logs").exists()

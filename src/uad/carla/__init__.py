@@ -8,6 +8,10 @@ frame), `global_plan` (RoadOption -> our command), `sensing` (the sensor dict ->
 `raw_log` (the sensors recorded as a raw log, docs/raw_logs.md, that `data=raw_log` reads). The planner is the closed-loop `UADAgent`
 and the controller the closed-loop `TrajectoryController`: nothing here plans or controls anew.
 
-Commands for a machine with CARLA and the leaderboard: docs/carla.md. Only `uad_agent` imports
-`carla`; the rest runs without it.
+The autopilot collection run (`scripts/carla_collect.py`): `collect` (the server loop), on
+`collect_config` (its checked config), `sensor_queue` (sensor callbacks -> one tick's sensor dict),
+`ground_truth` (the simulator's transform -> the raw log's pose) and `spawn_points` (seeded spawns).
+
+Commands for a machine with CARLA: docs/carla.md. Only `uad_agent` and `collect` import `carla`;
+the rest runs without it.
 """
