@@ -5,6 +5,7 @@ import math
 from enum import IntEnum
 
 EARTH_RADIUS = 6378137.0
+RAW_LOG_ENTRIES = ["calibration.json", "cameras", "can.csv", "ego_poses.csv"]  # what one raw log folder holds
 
 
 class RoadOption(IntEnum):

@@ -17,7 +17,7 @@ carla = pytest.importorskip(
     "carla", reason="the `carla` client package is not installed: pip install -e '.[carla]' (in '.[all]')"
 )
 
-from carla_helpers import carla_compass, carla_to_gps, left_turn_plan  # noqa: E402
+from carla_helpers import RAW_LOG_ENTRIES, carla_compass, carla_to_gps, left_turn_plan  # noqa: E402
 from train_helpers import REPO, tiny_checkpoint  # noqa: E402
 from uad.carla import raw_log as carla_raw_log  # noqa: E402
 from uad.carla.base_agent import AutonomousAgent  # noqa: E402
@@ -301,12 +301,7 @@ def test_raw_log_is_a_raw_log_that_the_data_source_reads(ckpt, tmp_path, monkeyp
     assert read_log(root).pose_us[-1] == 4_050_000
     agent.destroy()
     log = read_log(root)
-    assert sorted(p.name for p in root.iterdir()) == [
-        "calibration.json",
-        "cameras",
-        "can.csv",
-        "ego_poses.csv",
-    ]
+    assert sorted(p.name for p in root.iterdir()) == RAW_LOG_ENTRIES
     assert len(log.pose_us) == len(log.can_us) == ticks and log.pose_us[0] == 50_000
     assert log.frame_us["CAM_FRONT"].tolist() == [50_000 + 100_000 * k for k in range(45)]  # 10 Hz
     # ego frame = the actor origin: the LiDAR (1.3 m ahead) minus its mount, facing north

@@ -18,7 +18,7 @@ carla = pytest.importorskip(
     "carla", reason="the `carla` client package is not installed: pip install -e '.[carla]' (in '.[all]')"
 )
 
-from carla_helpers import carla_compass, carla_to_gps  # noqa: E402
+from carla_helpers import RAW_LOG_ENTRIES, carla_compass, carla_to_gps  # noqa: E402
 from uad import CONFIG_DIR  # noqa: E402
 from uad.carla import raw_log as carla_raw_log  # noqa: E402
 from uad.carla.collect_config import CollectConfig, collect_config  # noqa: E402
@@ -89,12 +89,7 @@ def test_callback_readings_become_a_raw_log_the_data_source_reads(tmp_path, monk
 
     root = tmp_path / "logs" / "000"
     log = read_log(root)
-    assert sorted(p.name for p in root.iterdir()) == [
-        "calibration.json",
-        "cameras",
-        "can.csv",
-        "ego_poses.csv",
-    ]
+    assert sorted(p.name for p in root.iterdir()) == RAW_LOG_ENTRIES
     assert log.pose_us.tolist() == [50_000 * i for i in range(ticks)]
     assert log.frame_us["CAM_FRONT"].tolist() == [100_000 * k for k in range(35)]  # 10 Hz
     # the ego frame (actor origin) 2 m east, v t north, 0.3 m up, facing north (yaw +90 deg, ccw from east)
