@@ -87,9 +87,8 @@ def camera_from_planning(camera, lidar) -> np.ndarray:
     # camera axes in the planning frame, as rows
     rot = np.array([[math.cos(a), math.sin(a), 0.0], [0.0, 0.0, -1.0], [-math.sin(a), math.cos(a), 0.0]])
     lx, ly, lz = lidar
-    position = np.array(
-        [-(camera.y - ly), camera.x - lx, camera.z - lz]
-    )  # planning frame: x right, y forward
+    # the camera's position in the planning frame (x right, y forward)
+    position = np.array([-(camera.y - ly), camera.x - lx, camera.z - lz])
     out = np.eye(4)
     out[:3, :3], out[:3, 3] = rot, -rot @ position
     return out

@@ -25,9 +25,8 @@ NUM_FEATURES = 13  # ego_state_features: 7 motion + 6 ego status
 class EgoStatePrior(nn.Module):
     def __init__(self, num_steps: int):
         super().__init__()
-        self.layout = EgoStateMLPBaseline(
-            num_steps
-        )  # the baseline's net and plan parametrisation, never fitted
+        # the baseline's net and plan parametrisation, never fitted itself
+        self.layout = EgoStateMLPBaseline(num_steps)
         # fitted, not drawn: forking the RNG leaves the model's other weights as without the prior
         with torch.random.fork_rng(devices=[]):
             self.net = self.layout.build_net(NUM_FEATURES)

@@ -98,9 +98,8 @@ def _messages(can, scene_name: str, start_us: int, end_us: int) -> list[dict]:
     from uad.data.nuscenes.canbus import pose_messages  # needs the devkit, as the rest of this export
 
     kept = {}
-    for m in pose_messages(
-        can, scene_name
-    ):  # one message per timestamp, in time order (the reader wants them increasing)
+    # one message per timestamp, in time order (the reader wants them increasing)
+    for m in pose_messages(can, scene_name):
         if start_us <= m["utime"] <= end_us:
             kept.setdefault(m["utime"], m)
     return [kept[t] for t in sorted(kept)]
