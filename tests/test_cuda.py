@@ -32,7 +32,9 @@ def _training_step(model: UAD, batch: dict, precision: str = "32-true"):
 
 
 def _flat_grad(model: UAD) -> torch.Tensor:
-    return torch.cat([p.grad.detach().float().flatten().cpu() for p in model.parameters() if p.grad is not None])
+    return torch.cat(
+        [p.grad.detach().float().flatten().cpu() for p in model.parameters() if p.grad is not None]
+    )
 
 
 @pytest.fixture
