@@ -45,6 +45,7 @@ sim:                      # uad.closed_loop.runner.ClosedLoopConfig
   command_lookahead: 10.0 # m: the route's next manoeuvre becomes the command this far ahead (92 % agreement)
   command_end_margin: 0.0 # m: ... until this far before the manoeuvre ends
   torch_threads: 1        # torch threads while an agent plans (0 = torch's default); see ClosedLoopConfig
+  agent_status: step      # step (CAN bus: last 0.1 s) | interval (last 0.5 s) | no_accel (probe); see ClosedLoopConfig
   vehicle:                # uad.closed_loop.vehicle.VehicleConfig: kinematic bicycle
     wheelbase: 2.7        # m
     max_steer: 0.7        # rad at the front wheels for steer = +-1

@@ -196,3 +196,7 @@ def test_config_file_matches_the_code_defaults_and_refuses_data_seeds():
         ClosedLoopConfig.from_dict({"controller": {"kp_typo": 1.0}})
     with pytest.raises(ValueError, match="town_seed 2002"):
         RouteSetConfig(town_seed=2002)
+    with pytest.raises(
+        ValueError, match=r"agent_status='smooth' is not one of \['step', 'interval', 'no_accel'\]"
+    ):
+        ClosedLoopConfig.from_dict({"agent_status": "smooth"})

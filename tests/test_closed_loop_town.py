@@ -86,6 +86,43 @@ def test_standing_agent_is_stopped_as_blocked():
     assert [i.kind for i in result.infractions][-1] == "blocked"
 
 
+class StatusRecorder(Standing):
+    """Stands still and keeps the ego status of every batch it is handed."""
+
+    name, reads = "recorder", ("ego_status", "command")
+
+    def __init__(self):
+        self.seen = []
+
+    def plan(self, batch):
+        self.seen.append(batch["ego_status"][0].numpy().copy())
+        return super().plan(batch)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kind", ["step", "interval", "no_accel"])
+def test_route_json_ticks_hold_what_the_agent_saw_and_planned(kind):
+    agent = StatusRecorder()
+    cfg = ClosedLoopConfig(agent_status=kind, score=ScoreConfig(blocked_time=3.0))
+    result = run_route(agent, RouteSpec("r", 4004, 1, 120.0), cfg)
+    ticks = result.to_dict()["ticks"]
+    seen = np.stack(agent.seen)  # (ticks, 6)
+    assert len(ticks) == len(seen) == result.timing["ticks"] > 3
+    assert [t["t"] for t in ticks] == pytest.approx(0.5 * np.arange(len(ticks)))
+    np.testing.assert_allclose([t["speed"] for t in ticks], seen[:, 5], atol=1e-3)
+    np.testing.assert_allclose([t["accel"] for t in ticks], seen[:, 3], atol=1e-3)
+    assert all(t["plan"] == [[0.0, 0.0]] * 6 and t["plan_speed"] == [0.0] * 6 for t in ticks)
+    # the standing plan brakes fully from the hand-over speed: the one-step and interval readings differ
+    braking = seen[1:3, 3]
+    if kind == "no_accel":
+        assert (seen[:, 2:4] == 0).all()
+    elif kind == "interval":
+        # 0.5 s of full braking from speed v: (v_now - v_before) / 0.5 s
+        assert braking == pytest.approx((seen[1:3, 5] - seen[0:2, 5]) / 0.5, abs=1e-3)
+    else:
+        assert (braking < -1.0).all()
+
+
 @pytest.mark.slow
 def test_collision_is_recorded_at_the_step_it_happens():
     """A blind agent runs into the slower car ahead on route 4004-003; the infraction carries the

@@ -28,8 +28,11 @@ from uad.closed_loop.score import RouteResult
 from uad.closed_loop.situations import departs, route_situations
 from uad.closed_loop.vehicle import BicycleModel, VehicleConfig
 from uad.closed_loop.world import TownWorld
+from uad.data.batch import EGO_STATUS_FIELDS
 from uad.data.synthetic.simulation import DT, WARMUP
 from uad.data.synthetic.targets import to_frame
+
+AGENT_STATUS = ("step", "interval", "no_accel")
 
 
 @dataclass
@@ -43,6 +46,11 @@ class ClosedLoopConfig:
     # synthetic size gains little from two, and on a busy 2-core machine two spinning threads made a
     # forward 100x slower (measured: 28 ms on one thread, 3-4 s on two)
     torch_threads: int = 1
+    # the acceleration and yaw rate in the agent's ego status: `step`, backward differences over the last
+    # 0.1 s step (a CAN bus, the default); `interval`, over the last planning interval (smooth, as the
+    # open-loop data's derivative of the IDM speed); `no_accel`, acceleration 0 (a probe of what feeding
+    # back the agent's own braking does, docs/closed_loop.md)
+    agent_status: str = "step"
     vehicle: VehicleConfig = field(default_factory=VehicleConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     score: ScoreConfig = field(default_factory=ScoreConfig)
@@ -65,6 +73,12 @@ class ClosedLoopConfig:
                     )
                 d[key] = sub(**d[key])
         return cls(**d)
+
+    def __post_init__(self):
+        if self.agent_status not in AGENT_STATUS:
+            raise ValueError(
+                f"closed loop config: agent_status={self.agent_status!r} is not one of {list(AGENT_STATUS)}"
+            )
 
 
 @contextmanager
@@ -91,6 +105,16 @@ def smoothed_status(world, last_tick, interval: float, status: np.ndarray) -> np
     )
 
 
+def agent_status(kind: str, step_status: np.ndarray, interval_status: np.ndarray) -> np.ndarray:
+    """The ego status the agent is handed (`ClosedLoopConfig.agent_status`)."""
+    if kind == "interval":
+        return interval_status
+    status = step_status.copy()
+    if kind == "no_accel":
+        status[[EGO_STATUS_FIELDS.index("ax"), EGO_STATUS_FIELDS.index("ay")]] = 0.0
+    return status
+
+
 def to_world(points: np.ndarray, pose: tuple) -> np.ndarray:
     """Planning-frame points [..., 2] of `pose` -> world (inverse of `targets.to_frame`)."""
     a = pose[2] - math.pi / 2
@@ -102,6 +126,24 @@ def to_world(points: np.ndarray, pose: tuple) -> np.ndarray:
         ],
         -1,
     )
+
+
+def tick_record(
+    time_s: float, status: np.ndarray, command: int, plan: np.ndarray, waypoint_dt: float
+) -> dict:
+    """One planning tick for the route JSON: time, the agent's speed / acceleration / yaw rate and
+    command, its plan (planning frame) and the plan's speed per step."""
+    f = EGO_STATUS_FIELDS.index
+    steps = np.diff(np.vstack([np.zeros((1, 2)), plan]), axis=0)
+    return {
+        "t": round(float(time_s), 2),
+        "speed": round(float(status[f("speed")]), 3),
+        "accel": round(float(status[f("ay")]), 3),
+        "yaw_rate": round(float(status[f("yaw_rate")]), 4),
+        "command": int(command),
+        "plan": np.round(plan, 3).tolist(),
+        "plan_speed": np.round(np.linalg.norm(steps, axis=1) / waypoint_dt, 3).tolist(),
+    }
 
 
 def check_plan(plan, agent) -> np.ndarray:
@@ -119,6 +161,7 @@ def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, re
     cfg = config or ClosedLoopConfig()
     timing = {"render": 0.0, "model": 0.0, "simulation": 0.0, "animation": 0.0, "ticks": 0}
     statuses, plans = [], []  # per tick, for the departure share (uad.closed_loop.situations)
+    ticks = []  # per tick, what the agent saw and planned (the route JSON's `ticks`)
     start = time.perf_counter()
     world = TownWorld(spec.seed, spec.index, spec.variation, cfg.yield_time)
     observer = Observer(agent.image_size, agent.queue_length, agent.reads_images, cfg.render_range, agent.rig)
@@ -148,12 +191,15 @@ def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, re
                 world.route.turns, world.tracker.s, cfg.command_lookahead, cfg.command_end_margin
             )
             status = ego_status(world.ego_speed, world.ego_accel, world.ego_yaw_rate)
-            batch = observer.batch(status, command)
+            smooth = smoothed_status(world, last_tick, cfg.plan_every * DT, status)
+            seen = agent_status(cfg.agent_status, status, smooth)
+            batch = observer.batch(seen, command)
             with torch_threads(cfg.torch_threads):
                 plan = check_plan(agent.plan(batch), agent)
-            statuses.append(smoothed_status(world, last_tick, cfg.plan_every * DT, status))
+            statuses.append(smooth)
             last_tick = (world.ego_speed, world.ego_pose[2])
             plans.append(plan)
+            ticks.append(tick_record(now, seen, command, plan, cfg.controller.waypoint_dt))
             t2 = time.perf_counter()
             plan_world, origin, plan_time = to_world(plan, world.ego_pose), world.ego_pose, now
             if recorder is not None:
@@ -182,6 +228,7 @@ def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, re
         recorder.frame(world, plan_world, monitor, command, step * DT)
     result = monitor.result(spec.name, agent.name, timing)
     result.situations = situations
+    result.ticks = ticks
     if len({len(p) for p in plans}) == 1:
         result.departure_share = float(departs(np.stack(statuses), np.stack(plans)).mean())
     return result

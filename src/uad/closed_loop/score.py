@@ -67,6 +67,9 @@ class RouteResult:
     # share of the planning ticks whose plan departs from the ego-state extrapolation (situations.py)
     departure_share: float = float("nan")
     situations: dict = field(default_factory=dict)  # what the route holds (situations.route_situations)
+    ticks: list = field(
+        default_factory=list
+    )  # per planning tick: status seen, command, plan (runner.tick_record)
 
     @property
     def score(self) -> dict:
@@ -88,6 +91,7 @@ class RouteResult:
             "departure_share": round(self.departure_share, 4),
             "situations": self.situations,
             "timing_s": {k: round(v, 3) for k, v in self.timing.items()},
+            "ticks": self.ticks,
         }
 
 
