@@ -58,7 +58,7 @@ cuda() {
 }
 
 ddp() {
-  stage ddp_uad_tiny 240 python train.py experiment=uad_tiny data=synthetic model.backbone.pretrained=none \
+  stage ddp_uad_tiny 240 python train.py experiment=uad_tiny data=synthetic detector=simulated model.backbone.pretrained=none \
     trainer=ddp trainer.devices=1 trainer.max_steps=10 trainer.log_every_n_steps=1 trainer.limit_val_batches=2 \
     data.dataset.num_scenes.train=2 data.dataset.num_scenes.val=1 data.dataset.num_scenes.test=1 \
     data.num_workers=8 data.pin_memory=true logger=csv callbacks.rich_progress_bar=null \
