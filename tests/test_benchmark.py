@@ -201,3 +201,17 @@ def test_detector_mode_times_the_pseudo_label_step(tmp_path, capsys):
     assert data["gflops_per_image"] > 0 and data["jpeg"]["images_per_s"] > 0
     assert data["processor_size"] == {"shortest_edge": 48, "longest_edge": 80}
     assert "| bfloat16 | 2 | 4 |" in capsys.readouterr().out
+
+
+def test_device_check_script_parses_and_defines_every_stage_it_names():
+    """scripts/device_check.sh must be ready before a session is lent a GPU: it parses, and every
+    stage its header names is a function of it."""
+    import re
+    import subprocess
+
+    script = ROOT / "scripts" / "device_check.sh"
+    assert subprocess.run(["bash", "-n", str(script)], capture_output=True).returncode == 0
+    text = script.read_text()
+    named = set(re.findall(r"^#   (\w+)  ", text, re.M))
+    defined = set(re.findall(r"^(\w+)\(\) \{", text, re.M))
+    assert named == {"bench", "cuda", "ddp", "suite"} and named <= defined
