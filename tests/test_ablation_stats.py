@@ -62,6 +62,8 @@ def test_paired_difference_and_interval_against_a_direct_computation():
     assert (
         paired.mean == pytest.approx(direct, abs=1e-12) and paired.seeds == (1, 2) and paired.samples == 400
     )
+    assert paired.per_seed == pytest.approx((known[1].mean(), known[2].mean()), abs=1e-12)
+    assert paired.per_seed_cell() == f"{known[1].mean():+.2f}, {known[2].mean():+.2f}"
     # the normal-theory interval of a mean over two seeds of n-sample means: mean +- 1.96 * se
     se = math.sqrt(sum(known[s].var(ddof=1) / 400 for s in (1, 2))) / 2
     assert paired.low == pytest.approx(direct - 1.96 * se, abs=0.15 * se)

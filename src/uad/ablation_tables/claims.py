@@ -55,8 +55,8 @@ def claims_table(table: Table, jobs: dict, n_boot: int = 2000, rng_seed: int = 0
     if not table.claims:
         return ""
     lines = [
-        "| Claim (paper) | Comparison | Metric | Expected | Measured Δ [95 % CI] | Seeds | Verdict |",
-        "|:---|:---|:---|:---:|---:|---:|:---|",
+        "| Claim (paper) | Comparison | Metric | Expected | Measured Δ [95 % CI] | Seeds | Δ per seed | Verdict |",
+        "|:---|:---|:---|:---:|---:|---:|---:|:---|",
     ]
     for claim, paired, result in decide(table, jobs, n_boot, rng_seed):
         a, b = table.row(claim.row), table.row(claim.against)
@@ -65,7 +65,8 @@ def claims_table(table: Table, jobs: dict, n_boot: int = 2000, rng_seed: int = 0
         expected = "< 0" if claim.sign < 0 else "> 0"
         measured = paired.cell() if paired else "-"
         seeds = str(len(paired.seeds)) if paired else "-"
+        per_seed = paired.per_seed_cell() if paired else "-"
         lines.append(
-            f"| {claim.text} | {rows} | {metric} | {expected} | {measured} | {seeds} | **{result}** |"
+            f"| {claim.text} | {rows} | {metric} | {expected} | {measured} | {seeds} | {per_seed} | **{result}** |"
         )
     return "\n".join(lines) + "\n"

@@ -37,9 +37,15 @@ class Paired:
     high: float
     seeds: tuple  # the seeds both rows ran
     samples: int  # paired samples per seed (the smallest seed's count)
+    per_seed: tuple = ()  # each seed's mean paired difference, in the order of `seeds`
 
     def cell(self, digits: int = 2) -> str:
         return f"{self.mean:+.{digits}f} [{self.low:+.{digits}f}, {self.high:+.{digits}f}]"
+
+    def per_seed_cell(self, digits: int = 2) -> str:
+        """The seeds' own estimates ("-0.05, +0.02, -0.08"): whether they agree in sign is what the
+        interval, which does not resample seeds, leaves out."""
+        return ", ".join(f"{d:+.{digits}f}" for d in self.per_seed)
 
 
 def seed_values(jobs: list[Job] | None, metric: str, command: str | None = None, row: str = MODEL) -> dict:
@@ -79,8 +85,9 @@ def paired_difference(
         replicates += means / len(diffs)
     tail = (1 - level) / 2 * 100
     low, high = np.percentile(replicates, [tail, 100 - tail])
-    mean = float(np.mean([d.mean() for d in diffs.values()]))
-    return Paired(mean, float(low), float(high), tuple(diffs), min(len(d) for d in diffs.values()))
+    per_seed = tuple(float(d.mean()) for d in diffs.values())
+    samples = min(len(d) for d in diffs.values())
+    return Paired(float(np.mean(per_seed)), float(low), float(high), tuple(diffs), samples, per_seed)
 
 
 def compare(jobs, row: str, against: str, metric: str, command=None, n_boot=2000, rng_seed=0):
