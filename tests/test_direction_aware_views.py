@@ -93,3 +93,24 @@ def _view_terms(model, b, out):
         heading = torch.full((2,), math.radians(r))
         view = model.head(rotate_features(out["bev"], r), tgt["command"], None, heading)
         yield {"imi": losses.imitation_loss(view["traj"], tgt["gt_traj"], tgt["gt_traj_mask"])}
+
+
+@pytest.mark.parametrize("grad", ["both", "rotated"])
+def test_consistency_grad_decides_whether_the_original_plan_moves(grad):
+    """L_cons alone (every other weight 0): with `both` its gradient reaches the original view's plan,
+    with `rotated` that plan is a fixed target; the term's value is the same either way."""
+    torch.manual_seed(0)
+    weights = {"spat": 0.0, "drm": 0.0, "imi": 0.0, "dir": 0.0, "cons": 1.0}
+    cfg = toy_config(augment={"rotations": [90, 180, 270], "consistency_grad": grad}, loss=weights)
+    model = UAD(cfg).train()
+    b = batch()
+    out = model(b)
+    out["traj"].retain_grad()
+    total, terms = model.loss(b, out)
+    total.backward()
+    assert float(terms["cons"]) > 0
+    reached = out["traj"].grad is not None and out["traj"].grad.abs().sum() > 0
+    assert reached == (grad == "both")
+    assert any(p.grad is not None and p.grad.abs().sum() > 0 for p in model.planner.parameters())
+    with pytest.raises(ValueError, match="consistency_grad='original'"):
+        make(consistency_grad="original")

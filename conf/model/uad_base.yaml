@@ -50,3 +50,4 @@ augment:
   heading_token: false # tell the planner the ego's heading in the view (cos r, sin r), 0 at inference
   start_step: 0        # training step from which the rotated views are added
   original_weight: null # share of the original view in each supervised term (null: plain mean over views)
+  consistency_grad: both # what L_cons moves: both plans (the paper's term) | rotated (the original plan is a fixed target)

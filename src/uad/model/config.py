@@ -155,6 +155,7 @@ class DetectionHeadConfig:
 
 
 VIEW_COMMANDS = ("rederive", "keep")
+CONSISTENCY_GRADS = ("both", "rotated")  # what L_cons moves (AugmentConfig.consistency_grad)
 
 
 @dataclass
@@ -170,8 +171,16 @@ class AugmentConfig:
     # share of the original view in each supervised term; the rotated views split the rest equally.
     # null: a plain mean over all views (the original gets 1 / (1 + len(rotations)))
     original_weight: float | None = None
+    # what L_cons moves: "both" (the paper's term as written: the original and the rotated plans are
+    # pulled together) or "rotated" (the original view's plan is a fixed target, as a teacher: only the
+    # rotated views learn to agree with it, and the original plan answers to L_imi alone)
+    consistency_grad: str = "both"
 
     def __post_init__(self):
+        if self.consistency_grad not in CONSISTENCY_GRADS:
+            raise ValueError(
+                f"model.augment.consistency_grad={self.consistency_grad!r} must be one of {CONSISTENCY_GRADS}"
+            )
         if self.command not in VIEW_COMMANDS:
             raise ValueError(f"model.augment.command={self.command!r} must be one of {VIEW_COMMANDS}")
         if self.start_step < 0:

@@ -207,9 +207,10 @@ class UAD(nn.Module):
                     losses.direction_loss(out["direction"], tgt["direction"], tgt["gt_traj_mask"])
                 )
         if w.cons and len(views) > 1:
-            parts["cons"].append(
-                losses.consistency_loss({r: o["traj"] for r, o, _ in views[1:]}, outputs["traj"])
-            )
+            original = outputs["traj"]
+            if cfg.augment.consistency_grad == "rotated":
+                original = original.detach()  # the original plan is the target; only the views move
+            parts["cons"].append(losses.consistency_loss({r: o["traj"] for r, o, _ in views[1:]}, original))
         zero = outputs["traj"].new_zeros(())
         weights = self._view_weights(len(views))
         terms = {k: zero for k in TERMS}
