@@ -28,6 +28,19 @@ def test_the_full_method_of_two_tables_is_one_run_and_a_changed_result_key_is_no
     assert _key("ablation=dreaming", "+rows/dreaming=both", "seed=1", "data.batch_size=4") != key
 
 
+def test_a_dataset_key_at_its_default_or_missing_is_the_same_run():
+    """A run from before `data.dataset.rig` existed (no such key) twins one that spells out its
+    default; another rig, or another value of any dataset key, is another run."""
+    cfg = compose_cfg("train", ["experiment=synthetic", "seed=1"], Path("/runs/a"))
+    key = run_reuse.fingerprint(cfg, "/runs/a")
+    older = run_reuse.fingerprint_config(cfg, "/runs/a")
+    assert older["data"]["dataset"].get("rig") is None  # the default is not part of it
+    del cfg.data.dataset.rig
+    assert run_reuse.fingerprint(cfg, "/runs/a") == key
+    assert _key("seed=1", "data.dataset.rig=stp3") != key
+    assert _key("seed=1", "data.dataset.box_range=50.0") != key
+
+
 def test_record_find_and_adopt_a_twin(tmp_path):
     index, source, job = tmp_path / "index", tmp_path / "run", tmp_path / "job"
     source.mkdir()

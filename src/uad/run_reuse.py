@@ -12,7 +12,8 @@ run ends where an uninterrupted one does), display-only callbacks and trainer fl
 output directory inside any value. The model node is normalised through `UADConfig` to the values
 that differ from its defaults (a row that spells out a default, e.g. `detection_head.enabled: false`,
 equals a config without it, and a field added to the code later with a default does not change the
-fingerprint of old runs). The seed is part of
+fingerprint of old runs); so is the dataset node, against its `_target_` class's constructor defaults
+(`data.dataset.rig: nuscenes` spelt out equals a config from before the key existed). The seed is part of
 it: each seed is its own run. Code is not: a twin trained at another git commit is reused unless
 `reuse.same_code=true`; both commits are recorded in `reused.json`.
 
@@ -26,6 +27,7 @@ Only the launching process looks up twins (DDP child ranks never do, so all rank
 from __future__ import annotations
 
 import hashlib
+import inspect
 import json
 import os
 import shutil
@@ -59,7 +61,26 @@ def fingerprint_config(cfg: DictConfig | dict, output_dir: str | Path) -> dict:
         (d.get("trainer") or {}).pop(key, None)
     if isinstance(d.get("model"), dict):
         d["model"] = _non_default(UADConfig.from_dict(d["model"]).to_dict(), UADConfig().to_dict())
+    dataset = (d.get("data") or {}).get("dataset")
+    if isinstance(dataset, dict) and "_target_" in dataset:
+        d["data"]["dataset"] = _non_default(dataset, _constructor_defaults(dataset["_target_"]))
     return _replace(d, str(Path(output_dir)), OUTPUT)
+
+
+def _constructor_defaults(target: str) -> dict:
+    """{argument: default} of a config node's `_target_` class, tuples as lists (as YAML has them), so a
+    dataset key that spells out its default, or one added later with a default, leaves the fingerprint."""
+    from hydra.utils import get_class
+
+    try:
+        params = inspect.signature(get_class(target)).parameters.values()
+    except (ImportError, ValueError, TypeError):
+        return {}
+    return {
+        p.name: json.loads(json.dumps(p.default, default=str))
+        for p in params
+        if p.default is not inspect.Parameter.empty
+    }
 
 
 def _non_default(values: dict, defaults: dict) -> dict:
