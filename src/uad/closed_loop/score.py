@@ -67,9 +67,8 @@ class RouteResult:
     # share of the planning ticks whose plan departs from the ego-state extrapolation (situations.py)
     departure_share: float = float("nan")
     situations: dict = field(default_factory=dict)  # what the route holds (situations.route_situations)
-    ticks: list = field(
-        default_factory=list
-    )  # per planning tick: status seen, command, plan (runner.tick_record)
+    # per planning tick: status seen, command, plan (runner.tick_record)
+    ticks: list = field(default_factory=list)
 
     @property
     def score(self) -> dict:
