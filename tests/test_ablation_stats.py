@@ -54,29 +54,49 @@ def test_paired_difference_and_interval_against_a_direct_computation():
     rng = np.random.default_rng(5)
     tokens = np.array([f"t{i}" for i in range(400)])
     ref = {s: (tokens, rng.normal(2.0, 1.0, 400)) for s in (1, 2)}
-    known = {s: rng.normal(-0.1, 0.3, 400) for s in (1, 2)}  # the per-sample differences
+    noise = {s: rng.normal(0.0, 0.3, 400) for s in (1, 2)}
+    known = {s: noise[s] - noise[s].mean() - 0.1 for s in (1, 2)}  # per-sample differences, both seeds -0.1
     row = {s: (tokens[::-1], (v + known[s])[::-1]) for s, (_, v) in ref.items()}  # another order
     row[3] = (tokens, ref[1][1])  # a seed the reference did not run: ignored
     paired = paired_difference(row, ref, n_boot=4000, rng_seed=0)
-    direct = np.mean([known[1].mean(), known[2].mean()])
-    assert (
-        paired.mean == pytest.approx(direct, abs=1e-12) and paired.seeds == (1, 2) and paired.samples == 400
-    )
-    assert paired.per_seed == pytest.approx((known[1].mean(), known[2].mean()), abs=1e-12)
-    assert paired.per_seed_cell() == f"{known[1].mean():+.2f}, {known[2].mean():+.2f}"
-    # the normal-theory interval of a mean over two seeds of n-sample means: mean +- 1.96 * se
-    se = math.sqrt(sum(known[s].var(ddof=1) / 400 for s in (1, 2))) / 2
-    assert paired.low == pytest.approx(direct - 1.96 * se, abs=0.15 * se)
-    assert paired.high == pytest.approx(direct + 1.96 * se, abs=0.15 * se)
+    assert paired.mean == pytest.approx(-0.1, abs=1e-12) and paired.seeds == (1, 2) and paired.samples == 400
+    assert paired.per_seed == pytest.approx((-0.1, -0.1), abs=1e-12)
+    assert paired.per_seed_cell() == "-0.10, -0.10"
+    # seeds that agree: only the samples spread; the mean of two draws of 400-sample means: +- 1.96 se
+    se = math.sqrt(np.mean([known[s].var() / 400 for s in (1, 2)]) / 2)
+    assert paired.low == pytest.approx(-0.1 - 1.96 * se, abs=0.15 * se)
+    assert paired.high == pytest.approx(-0.1 + 1.96 * se, abs=0.15 * se)
     # fixed RNG: the same interval again; the reverse comparison mirrors it exactly
     assert paired_difference(row, ref, n_boot=4000, rng_seed=0) == paired
     back = paired_difference(ref, row, n_boot=4000, rng_seed=0)
     assert (back.mean, back.low, back.high) == pytest.approx((-paired.mean, -paired.high, -paired.low))
+    # one seed: its samples alone, mean +- 1.96 sd / sqrt(n)
+    one = paired_difference({1: row[1]}, ref, n_boot=4000, rng_seed=0)
+    se1 = known[1].std() / 20
+    assert one.low == pytest.approx(-0.1 - 1.96 * se1, abs=0.15 * se1)
+    assert one.high == pytest.approx(-0.1 + 1.96 * se1, abs=0.15 * se1)
     # a constant difference has a zero-width interval; samples missing from one run are left out
     shifted = {1: (tokens[:300], ref[1][1][:300] + 0.25)}
     const = paired_difference(shifted, ref)
     assert const.samples == 300 and const.low == pytest.approx(0.25) and const.high == pytest.approx(0.25)
     assert paired_difference({7: ref[1]}, ref) is None  # no seed in common
+
+
+def test_the_interval_resamples_seeds():
+    """Three seeds, each a constant difference (-0.3, -0.1, +0.1 m on every sample): a replicate is the
+    mean of three seeds drawn with replacement, and each seed is drawn three times over in 1 replicate
+    of 27 (3.7 % > 2.5 %), so the 95 % interval spans exactly the extreme seeds: -0.3 to +0.1, across 0,
+    although two of the three seeds and the mean (-0.1) say the row is better."""
+    tokens = np.array([f"t{i}" for i in range(50)])
+    ref = {s: (tokens, np.full(50, 2.0)) for s in (1, 2, 3)}
+    row = {s: (tokens, np.full(50, 2.0 + d)) for s, d in zip((1, 2, 3), (-0.3, -0.1, 0.1))}
+    paired = paired_difference(row, ref, n_boot=4000, rng_seed=0)
+    assert paired.mean == pytest.approx(-0.1) and paired.per_seed == pytest.approx((-0.3, -0.1, 0.1))
+    assert (paired.low, paired.high) == pytest.approx((-0.3, 0.1))
+    assert verdict(paired, -1) == INCONCLUSIVE
+    # the same three seeds all at -0.1: the seed level adds nothing, the interval is the point
+    agree = paired_difference({s: (tokens, np.full(50, 1.9)) for s in (1, 2, 3)}, ref)
+    assert (agree.low, agree.high) == pytest.approx((-0.1, -0.1)) and verdict(agree, -1) == REPRODUCED
 
 
 def test_verdicts_from_the_interval_alone():
@@ -127,7 +147,7 @@ def test_seeds_collect_into_mean_std_cells_paired_rows_and_claims(tmp_path):
         "4 (both) vs 3 (dreaming_loss)": f"**{REPRODUCED}**",
         "4 (both) vs 1 (none)": f"**{REPRODUCED}**",  # collision: 0 vs 3.33 %
     }
-    assert "bootstrap" in md and "(500 replicates, numpy RNG seed 0)" in md
+    assert "two-level percentile bootstrap" in md and "(500 replicates, numpy RNG seed 0;" in md
 
 
 def test_a_failed_seed_is_counted_and_a_missing_reference_leaves_claims_unmeasured(tmp_path):

@@ -13,8 +13,9 @@ from uad.ablation_tables.layout import job_list, paired_table, render
 METHOD = (
     "Cells: mean ± std over the row's seeds (sample std). Paired differences: row minus the reference "
     "row on the same val samples, matched by (seed, sample token); the estimate is the mean over seeds "
-    "of the mean difference, the 95 % interval a percentile bootstrap that resamples each seed's "
-    "samples with replacement and averages the seeds ({n_boot} replicates, numpy RNG seed {rng_seed}). "
+    "of the mean difference, the 95 % interval a two-level percentile bootstrap that draws the seeds "
+    "with replacement, resamples each drawn seed's samples with replacement and averages the draws "
+    "({n_boot} replicates, numpy RNG seed {rng_seed}; with one seed only its samples are resampled). "
     "Claims: reproduced / contradicted when the interval lies on the expected / the other side of 0, "
     "inconclusive when it contains 0."
 )

@@ -8,13 +8,15 @@ cannot tell it from luck.
 Method (`paired_difference`): for each seed that both rows ran, the per-sample values (NoAvg, from
 `per_sample.npz`: `uad.metrics.per_sample.sample_values`) are matched by sample token, optionally
 restricted to one command's samples, and d_i = row_i - reference_i. The estimate is the mean over
-seeds of the mean over samples of d. The interval is a percentile bootstrap: `n_boot` times, resample
-each seed's samples with replacement (independently per seed, the same number of samples), take each
-seed's mean and average the seeds; the 2.5th and 97.5th percentiles of those replicates bound the 95 %
-interval. The RNG is numpy's default generator seeded with `rng_seed` (default 0), seeds in sorted
-order, so the same files give the same interval. The seeds themselves are not resampled: with 3
-seeds the interval is about sampling noise of the val split given those training runs, not a
-statement over all possible seeds (the ± std of each cell shows that spread).
+seeds of the mean over samples of d. The interval is a two-level percentile bootstrap over seeds and
+samples: `n_boot` times, draw as many seeds as were paired, with replacement (the training runs), for
+each draw resample that seed's samples with replacement (the val split), take each draw's mean and
+average the draws; the 2.5th and 97.5th percentiles of those replicates bound the 95 % interval. So a
+seed that points the other way widens the interval: with three seeds, all three draws take one and
+the same seed in 1 replicate of 27 per seed (3.7 %, more than a 2.5 % tail), so each bound reaches
+about the most extreme seed's estimate and an interval excludes 0 only when the seeds agree. With one
+seed only the samples are resampled. The RNG is numpy's default generator seeded with `rng_seed`
+(default 0), seeds in sorted order, so the same files give the same interval.
 """
 
 from __future__ import annotations
@@ -43,8 +45,7 @@ class Paired:
         return f"{self.mean:+.{digits}f} [{self.low:+.{digits}f}, {self.high:+.{digits}f}]"
 
     def per_seed_cell(self, digits: int = 2) -> str:
-        """The seeds' own estimates ("-0.05, +0.02, -0.08"): whether they agree in sign is what the
-        interval, which does not resample seeds, leaves out."""
+        """The seeds' own estimates ("-0.05, +0.02, -0.08"): what the interval's seed level resamples."""
         return ", ".join(f"{d:+.{digits}f}" for d in self.per_seed)
 
 
@@ -76,18 +77,29 @@ def paired_difference(
     if not diffs:
         return None
     rng = np.random.default_rng(rng_seed)
+    seeds = list(diffs.values())
+    n = len(seeds)
+    # which paired seed each of the n draws of a replicate takes: (B, n); one seed is always itself
+    drawn = np.zeros((n_boot, 1), dtype=int) if n == 1 else rng.integers(0, n, size=(n_boot, n))
     replicates = np.zeros(n_boot)
-    for d in diffs.values():
-        means = np.empty(n_boot)
-        for start in range(0, n_boot, CHUNK):
-            size = min(CHUNK, n_boot - start)
-            means[start : start + size] = d[rng.integers(0, len(d), size=(size, len(d)))].mean(1)
-        replicates += means / len(diffs)
+    for draw in range(drawn.shape[1]):
+        for k, d in enumerate(seeds):
+            takes = drawn[:, draw] == k
+            replicates[takes] += _resampled_means(d, int(takes.sum()), rng) / drawn.shape[1]
     tail = (1 - level) / 2 * 100
     low, high = np.percentile(replicates, [tail, 100 - tail])
     per_seed = tuple(float(d.mean()) for d in diffs.values())
     samples = min(len(d) for d in diffs.values())
     return Paired(float(np.mean(per_seed)), float(low), float(high), tuple(diffs), samples, per_seed)
+
+
+def _resampled_means(d: np.ndarray, n_boot: int, rng: np.random.Generator) -> np.ndarray:
+    """Means of `n_boot` resamples (with replacement, same size) of the per-sample differences d [S]."""
+    means = np.empty(n_boot)
+    for start in range(0, n_boot, CHUNK):
+        size = min(CHUNK, n_boot - start)
+        means[start : start + size] = d[rng.integers(0, len(d), size=(size, len(d)))].mean(1)
+    return means
 
 
 def compare(jobs, row: str, against: str, metric: str, command=None, n_boot=2000, rng_seed=0):
