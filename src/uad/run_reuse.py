@@ -12,10 +12,10 @@ run ends where an uninterrupted one does), display-only callbacks and trainer fl
 output directory inside any value. The model node is normalised through `UADConfig` to the values
 that differ from its defaults (a row that spells out a default, e.g. `detection_head.enabled: false`,
 equals a config without it, and a field added to the code later with a default does not change the
-fingerprint of old runs); so is the dataset node, against its `_target_` class's constructor defaults
-(`data.dataset.rig: nuscenes` spelt out equals a config from before the key existed). The seed is part of
-it: each seed is its own run. Code is not: a twin trained at another git commit is reused unless
-`reuse.same_code=true`; both commits are recorded in `reused.json`.
+fingerprint of old runs); so is the dataset node, against its `_target_` class's constructor
+defaults (`data.dataset.rig: nuscenes` spelt out equals a config from before the key existed). The
+seed is part of it: each seed is its own run. Code is not: a twin trained at another git commit is
+reused unless `reuse.same_code=true`; both commits are recorded in `reused.json`.
 
 Index: `<reuse.index_dir>/<fingerprint>.json` (default `${paths.log_dir}/run_index`), written when a run
 has finished its evaluation; an entry whose run directory no longer holds metrics.json is ignored.

@@ -82,14 +82,14 @@ def paired_difference(
     # which paired seed each of the n draws of a replicate takes: (B, n); one seed is always itself
     drawn = np.zeros((n_boot, 1), dtype=int) if n == 1 else rng.integers(0, n, size=(n_boot, n))
     replicates = np.zeros(n_boot)
-    for draw in range(drawn.shape[1]):
+    for column in drawn.T:
         for k, d in enumerate(seeds):
-            takes = drawn[:, draw] == k
+            takes = column == k
             replicates[takes] += _resampled_means(d, int(takes.sum()), rng) / drawn.shape[1]
     tail = (1 - level) / 2 * 100
     low, high = np.percentile(replicates, [tail, 100 - tail])
-    per_seed = tuple(float(d.mean()) for d in diffs.values())
-    samples = min(len(d) for d in diffs.values())
+    per_seed = tuple(float(d.mean()) for d in seeds)
+    samples = min(len(d) for d in seeds)
     return Paired(float(np.mean(per_seed)), float(low), float(high), tuple(diffs), samples, per_seed)
 
 

@@ -95,8 +95,9 @@ def torch_threads(count: int):
 
 def smoothed_status(world, last_tick, interval: float, status: np.ndarray) -> np.ndarray:
     """Ego status with acceleration and yaw rate over the last planning interval, for the departure
-    share (and the agent, with `agent_status=interval`): the controller's 10 Hz throttle / brake alternation makes the one-step values noisy (the
-    open-loop data differentiate the smooth IDM speed), and 3 s of a noisy acceleration is metres."""
+    share (and the agent, with `agent_status=interval`): the controller's 10 Hz throttle / brake
+    alternation makes the one-step values noisy (the open-loop data differentiate the smooth IDM
+    speed), and 3 s of a noisy acceleration is metres."""
     if last_tick is None:
         return status
     speed, yaw = world.ego_speed, world.ego_pose[2]
