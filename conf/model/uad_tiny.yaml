@@ -51,3 +51,6 @@ augment:
   start_step: 0        # training step from which the rotated views are added
   original_weight: null # share of the original view in each supervised term (null: plain mean over views)
   consistency_grad: both # what L_cons moves: both plans (the paper's term) | rotated (the original plan is a fixed target)
+  status_noise_speed: 0.0    # training-time noise on the ego status read (0 = off): relative std of velocity and speed
+  status_noise_accel: 0.0    # std of the acceleration, m/s^2
+  status_noise_yaw_rate: 0.0 # std of the yaw rate, rad/s

@@ -81,6 +81,7 @@ class UADLitModule(L.LightningModule):
         return self.model(batch)
 
     def training_step(self, batch: dict, batch_idx: int) -> torch.Tensor:
+        batch = self.model.perturb_inputs(batch)
         outputs = self.model(batch)
         total, terms = self.model.loss(batch, outputs, step=self.global_step)
         if not torch.isfinite(total):

@@ -175,8 +175,23 @@ class AugmentConfig:
     # pulled together) or "rotated" (the original view's plan is a fixed target, as a teacher: only the
     # rotated views learn to agree with it, and the original plan answers to L_imi alone)
     consistency_grad: str = "both"
+    # training-time noise on the ego status the model reads (uad.model.ego_status_noise; 0 = off):
+    # relative std of the velocity and speed, std of the acceleration (m/s^2) and the yaw rate (rad/s)
+    status_noise_speed: float = 0.0
+    status_noise_accel: float = 0.0
+    status_noise_yaw_rate: float = 0.0
+
+    def status_noise(self) -> dict[str, float]:
+        return {
+            "speed": self.status_noise_speed,
+            "accel": self.status_noise_accel,
+            "yaw_rate": self.status_noise_yaw_rate,
+        }
 
     def __post_init__(self):
+        for key, value in self.status_noise().items():
+            if not value >= 0:
+                raise ValueError(f"model.augment.status_noise_{key}={value} must be >= 0")
         if self.consistency_grad not in CONSISTENCY_GRADS:
             raise ValueError(
                 f"model.augment.consistency_grad={self.consistency_grad!r} must be one of {CONSISTENCY_GRADS}"
@@ -254,6 +269,12 @@ class UADConfig:
                 )
         if self.channels % 4:
             raise ValueError(f"model.channels={self.channels} must be divisible by 4 (position encodings)")
+        noisy = [f"status_noise_{k}" for k, v in self.augment.status_noise().items() if v > 0]
+        if noisy and "ego_status" not in self.non_camera_inputs():
+            raise ValueError(
+                f"model.augment.{noisy[0]} perturbs ego_status, which this model does not read "
+                "(model.use_ego_status=false and model.encoder.can_bus=false)"
+            )
         if self.planner.prior is not None and not self.use_ego_status:
             raise ValueError(
                 f"model.planner.prior={self.planner.prior!r} reads ego status: it needs model.use_ego_status=true"

@@ -29,6 +29,7 @@ from uad.model.config import UADConfig
 from uad.model.detection_head import DetectionHead
 from uad.model.direction_aware import rotate_ego_status, rotate_features, view_targets
 from uad.model.dreaming_decoder import DreamingDecoder
+from uad.model.ego_status_noise import perturb_ego_status
 from uad.model.plan_prior import EgoStatePrior
 from uad.model.planner import Planner
 
@@ -171,6 +172,14 @@ class UAD(nn.Module):
             if prior is not None:
                 out["prior_traj"] = prior
         return out
+
+    def perturb_inputs(self, batch: dict) -> dict:
+        """The training batch with `augment.status_noise_*` on its ego status (the same batch when
+        off); the rotated views of `loss` read the perturbed status too."""
+        noise = self.config.augment.status_noise()
+        if not any(noise.values()):
+            return batch
+        return {**batch, "ego_status": perturb_ego_status(batch["ego_status"], **noise)}
 
     def objectness_targets(self, bev_mask: torch.Tensor) -> torch.Tensor:
         """Y_obj [B, K] for `outputs["objectness"]` (M flattened [B, Hb*Wb] when angular=false)."""
