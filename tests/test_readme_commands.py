@@ -30,6 +30,8 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `python scripts/data_stats.py --split val` | test_data_stats_prints_the_split_statistics |
 | `python scripts/label_quality.py` | test_label_quality_prints_the_table |
 | `python scripts/baseline_budget.py` | test_baseline_budget_prints_the_table |
+| `python scripts/closed_loop.py ckpt_path=<run dir or ckpt> [agent=<agent or list>]` | tests/test_closed_loop_app.py::test_script_config_writes_table_route_json_and_animation |
+| `python scripts/closed_loop_compare.py --a <run dirs, seeds 1..n> --b <run dirs, same seeds>` | tests/test_closed_loop_compare.py::test_script_prints_the_table |
 | `python scripts/carla_collect.py out=/data/carla_logs [town=Town05 episodes=10]` | test_carla_collect_prints_its_config_and_names_a_missing_server, tests/test_carla_collect.py::test_callback_readings_become_a_raw_log_the_data_source_reads |
 | `scripts/carla_town05.sh <ckpt or run dir> short` | tests/test_carla_parts.py::test_town05_script_checks_its_setup_and_builds_the_leaderboard_command, tests/test_carla_agent.py::test_the_leaderboard_loads_the_agent_file_by_path |
 

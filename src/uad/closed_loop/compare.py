@@ -1,0 +1,66 @@
+"""Two recipes closed loop, several training seeds each: the paired driving-score difference.
+
+Why: across training seeds of one recipe the driving score moves by about ±3 (docs/closed_loop.md),
+so one checkpoint per recipe cannot rank two recipes. Every run drives the same routes, so the
+difference can be paired by (training seed, route), and the interval is the same two-level bootstrap
+as the ablation tables' (`uad.ablation_tables.paired.paired_difference`: draw the seeds with
+replacement, resample each drawn seed's routes): it excludes 0 only when the seeds agree.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from uad.ablation_tables.paired import Paired, paired_difference
+
+METRICS = ("ds", "rc", "rc_in_lanes", "penalty", "outside_share")  # per-route keys of a route JSON
+
+
+def route_values(
+    run_dir: str | Path, metric: str = "ds", agent: str = "uad"
+) -> tuple[np.ndarray, np.ndarray]:
+    """Route names [R] and their `metric` [R] of one `scripts/closed_loop.py` run, from its route JSONs
+    (`<run_dir>/closed_loop/<agent>/<route>.json`; `run_dir` may also be the `closed_loop` folder)."""
+    if metric not in METRICS:
+        raise ValueError(f"closed-loop compare: metric={metric!r} must be one of {METRICS}")
+    run_dir = Path(run_dir)
+    folder = next((d for d in (run_dir / "closed_loop" / agent, run_dir / agent) if d.is_dir()), None)
+    files = sorted(folder.glob("*.json")) if folder else []
+    if not files:
+        raise FileNotFoundError(
+            f"closed-loop compare: no route JSON of agent {agent!r} under {run_dir} "
+            f"(expected {run_dir / 'closed_loop' / agent}/<route>.json)"
+        )
+    routes, values = [], []
+    for f in files:
+        route = json.loads(f.read_text())
+        if metric not in route:
+            raise KeyError(f"closed-loop compare: {f} has no key {metric!r}")
+        routes.append(route["route"])
+        values.append(float(route[metric]))
+    return np.array(routes), np.array(values)
+
+
+def seed_means(runs: list, metric: str = "ds", agent: str = "uad") -> list[float]:
+    """The route-set mean of `metric` for each run (one per training seed)."""
+    return [float(route_values(r, metric, agent)[1].mean()) for r in runs]
+
+
+def compare_recipes(
+    runs_a: list, runs_b: list, metric: str = "ds", agent: str = "uad", n_boot: int = 2000, rng_seed: int = 0
+) -> Paired:
+    """a - b paired by (seed, route): the k-th run of each list is training seed k of its recipe."""
+    if len(runs_a) != len(runs_b) or not runs_a:
+        raise ValueError(
+            f"closed-loop compare: one run per training seed in each recipe, in the same seed order "
+            f"(got {len(runs_a)} and {len(runs_b)})"
+        )
+    a = {k: route_values(r, metric, agent) for k, r in enumerate(runs_a)}
+    b = {k: route_values(r, metric, agent) for k, r in enumerate(runs_b)}
+    paired = paired_difference(a, b, n_boot=n_boot, rng_seed=rng_seed)
+    if paired is None:
+        raise ValueError(f"closed-loop compare: the runs of {runs_a} and {runs_b} share no route")
+    return paired

@@ -1,0 +1,65 @@
+"""The paired closed-loop comparison of two recipes on hand-made route JSONs: the estimate, the
+two-level interval, the script's table and the errors."""
+
+import json
+
+import pytest
+
+from train_helpers import REPO, run_script
+from uad.closed_loop.compare import compare_recipes, route_values, seed_means
+
+ROUTES = ("r-0", "r-1", "r-2")
+
+
+def write_run(path, scores):
+    folder = path / "closed_loop" / "uad"
+    folder.mkdir(parents=True)
+    for route, ds in zip(ROUTES, scores):
+        (folder / f"{route}.json").write_text(
+            json.dumps({"route": route, "ds": ds, "rc": 2 * ds, "penalty": 1.0})
+        )
+    return path
+
+
+@pytest.fixture
+def recipes(tmp_path):
+    # recipe A is B + 2 on every route of seed 0 and B + 4 on every route of seed 1
+    b = [write_run(tmp_path / f"b{k}", s) for k, s in enumerate([(10, 20, 30), (5, 15, 25)])]
+    a = [write_run(tmp_path / f"a{k}", s) for k, s in enumerate([(12, 22, 32), (9, 19, 29)])]
+    return a, b
+
+
+def test_difference_pairs_seeds_and_routes_and_the_interval_resamples_seeds(recipes):
+    a, b = recipes
+    paired = compare_recipes(a, b)
+    assert paired.per_seed == (2.0, 4.0) and paired.mean == 3.0 and paired.samples == 3
+    # routes of one seed all differ by the same amount: only the seed draw moves a replicate
+    assert (paired.low, paired.high) == (2.0, 4.0)
+    assert seed_means(a) == [22.0, 19.0] and compare_recipes(a, b, "rc").mean == 6.0
+    routes, values = route_values(a[0].parent / "a0" / "closed_loop")  # the closed_loop folder works too
+    assert list(routes) == list(ROUTES) and list(values) == [12.0, 22.0, 32.0]
+
+
+def test_script_prints_the_table(recipes):
+    a, b = recipes
+    args = ["--a", *map(str, a), "--b", *map(str, b), "--names", "noise", "plain", "--metrics", "ds"]
+    out = run_script(["scripts/closed_loop_compare.py", *args], REPO)
+    assert out.returncode == 0, out.stderr
+    assert (
+        "| ds | 22.00 / 19.00 | 20.50 ± 2.12 | 20.00 / 15.00 | 17.50 ± 3.54 | +3.00 [+2.00, +4.00] | +2.00, +4.00 |"
+        in out.stdout
+    )
+
+
+def test_errors_name_the_run_the_metric_and_the_seed_count(recipes, tmp_path):
+    a, b = recipes
+    with pytest.raises(FileNotFoundError, match=r"no route JSON of agent 'uad' under .*empty"):
+        route_values(tmp_path / "empty")
+    with pytest.raises(ValueError, match=r"metric='score' must be one of"):
+        route_values(a[0], "score")
+    with pytest.raises(KeyError, match=r"r-0.json has no key 'outside_share'"):
+        route_values(a[0], "outside_share")
+    with pytest.raises(
+        ValueError, match=r"one run per training seed in each recipe, in the same seed order \(got 2 and 1\)"
+    ):
+        compare_recipes(a, b[:1])
