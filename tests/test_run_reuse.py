@@ -99,3 +99,24 @@ def test_an_index_written_by_older_code_still_finds_its_twin(tmp_path):
         "seed=1", output_dir=str(tmp_path / "y")
     )
     assert run_reuse.find_twin(index, _key("seed=2")) is None
+
+
+def test_an_indexed_run_whose_config_this_code_cannot_read_is_skipped(tmp_path):
+    """A run of newer (or older) code with a model key this code does not know is no twin, and does
+    not stop the search for one: the twin indexed beside it is still found."""
+    from omegaconf import OmegaConf
+
+    index = tmp_path / "index"
+    for name, extra in (("newer", {"augment": {"key_from_newer_code": 1.0}}), ("twin", {})):
+        run = tmp_path / name
+        run.mkdir()
+        cfg = compose_cfg("train", ["experiment=synthetic", "seed=1"], run)
+        OmegaConf.set_struct(cfg, False)
+        cfg = OmegaConf.merge(cfg, {"model": extra})
+        OmegaConf.save(cfg, run / "config_resolved.yaml")
+        (run / "metrics.json").write_text("{}")
+        run_reuse.record_run(index, f"old-key-{name}", run)
+    twin = tmp_path / "twin"
+    key = run_reuse.fingerprint(OmegaConf.load(twin / "config_resolved.yaml"), twin)
+    assert run_reuse.find_twin(index, key) == twin.resolve()
+    assert run_reuse.find_twin(index, _key("seed=2")) is None

@@ -146,12 +146,21 @@ def find_twin(index_dir: str | Path, key: str, same_code: bool = False) -> Path 
 
 
 def _recomputed(index_dir: str | Path, key: str) -> list[dict]:
-    """Index records whose run's config_resolved.yaml has fingerprint `key` under the current code."""
+    """Index records whose run's config_resolved.yaml has fingerprint `key` under the current code.
+
+    A run whose config the current code cannot read (a model key added by newer code, or removed
+    since) is no twin of any run this code trains: it is skipped, not an error for the new run."""
     found = []
     for entry in sorted(Path(index_dir).glob("*.json")):
         record = json.loads(entry.read_text())
         config = Path(record["run_dir"]) / "config_resolved.yaml"
-        if config.is_file() and fingerprint(OmegaConf.load(config), record["run_dir"]) == key:
+        if not config.is_file():
+            continue
+        try:
+            twin = fingerprint(OmegaConf.load(config), record["run_dir"]) == key
+        except (ValueError, TypeError):
+            continue
+        if twin:
             found.append(record)
     return found
 
