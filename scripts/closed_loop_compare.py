@@ -13,7 +13,7 @@ import argparse
 
 import numpy as np
 
-from uad.closed_loop.compare import compare_recipes, seed_means
+from uad.closed_loop.compare import compare_routes, recipe_routes
 
 
 def main(argv=None) -> None:
@@ -33,12 +33,14 @@ def main(argv=None) -> None:
     )
     print("|---|---|---:|---|---:|---:|---|")
     for metric in args.metrics:
-        cells = []
+        cells, recipes = [], []
         for runs in (args.a, args.b):
-            means = seed_means(runs, metric, args.agent)
+            routes = recipe_routes(runs, metric, args.agent)  # each run's route JSONs read once
+            means = [float(values.mean()) for _, values in routes.values()]
             spread = np.std(means, ddof=1) if len(means) > 1 else 0.0
             cells += [" / ".join(f"{m:.2f}" for m in means), f"{np.mean(means):.2f} ± {spread:.2f}"]
-        paired = compare_recipes(args.a, args.b, metric, args.agent)
+            recipes.append(routes)
+        paired = compare_routes(*recipes, label=f"the runs of {args.a} and {args.b}")
         print(f"| {metric} | {' | '.join(cells)} | {paired.cell()} | {paired.per_seed_cell()} |")
 
 

@@ -44,23 +44,41 @@ def route_values(
     return np.array(routes), np.array(values)
 
 
+def recipe_routes(
+    runs: list, metric: str = "ds", agent: str = "uad"
+) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+    """{seed index k: (route names [R], `metric` [R])} of one recipe's runs, read once."""
+    return {k: route_values(r, metric, agent) for k, r in enumerate(runs)}
+
+
 def seed_means(runs: list, metric: str = "ds", agent: str = "uad") -> list[float]:
     """The route-set mean of `metric` for each run (one per training seed)."""
-    return [float(route_values(r, metric, agent)[1].mean()) for r in runs]
+    return [float(values.mean()) for _, values in recipe_routes(runs, metric, agent).values()]
+
+
+def compare_routes(
+    a: dict, b: dict, n_boot: int = 2000, rng_seed: int = 0, label: str = "the two recipes' runs"
+) -> Paired:
+    """a - b paired by (seed, route) on two `recipe_routes` results of the same seeds."""
+    if len(a) != len(b) or not a:
+        raise ValueError(
+            f"closed-loop compare: one run per training seed in each recipe, in the same seed order "
+            f"(got {len(a)} and {len(b)})"
+        )
+    paired = paired_difference(a, b, n_boot=n_boot, rng_seed=rng_seed)
+    if paired is None:
+        raise ValueError(f"closed-loop compare: {label} share no route")
+    return paired
 
 
 def compare_recipes(
     runs_a: list, runs_b: list, metric: str = "ds", agent: str = "uad", n_boot: int = 2000, rng_seed: int = 0
 ) -> Paired:
     """a - b paired by (seed, route): the k-th run of each list is training seed k of its recipe."""
-    if len(runs_a) != len(runs_b) or not runs_a:
-        raise ValueError(
-            f"closed-loop compare: one run per training seed in each recipe, in the same seed order "
-            f"(got {len(runs_a)} and {len(runs_b)})"
-        )
-    a = {k: route_values(r, metric, agent) for k, r in enumerate(runs_a)}
-    b = {k: route_values(r, metric, agent) for k, r in enumerate(runs_b)}
-    paired = paired_difference(a, b, n_boot=n_boot, rng_seed=rng_seed)
-    if paired is None:
-        raise ValueError(f"closed-loop compare: the runs of {runs_a} and {runs_b} share no route")
-    return paired
+    return compare_routes(
+        recipe_routes(runs_a, metric, agent),
+        recipe_routes(runs_b, metric, agent),
+        n_boot,
+        rng_seed,
+        label=f"the runs of {runs_a} and {runs_b}",
+    )
