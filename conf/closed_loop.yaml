@@ -19,6 +19,7 @@ routes: default           # a key of route_sets below
 seed: 0                   # the learned baselines' fit and torch; the routes themselves are fixed by route_sets
 queue_length: 2           # frames per batch for a checkpoint whose run dir has no config_resolved.yaml
 animate: true             # one GIF per agent and route
+workers: 1                # routes driven in parallel worker processes (the same results as 1)
 animation:
   camera_size: [96, 168]  # front camera rendered for the GIF (H, W)
   fps: 4.0                # GIF frames per second (one frame per 0.5 s tick: 2x real time)
@@ -38,6 +39,10 @@ route_sets:               # uad.closed_loop.routes.RouteSetConfig; seeds 1001/20
     town_seed: 5005
     count: 20
     length: 400.0
+  val:                    # where closed-loop recipes are chosen (default and long are reported, never tuned on)
+    town_seed: 6006
+    count: 10
+    length: 250.0
 sim:                      # uad.closed_loop.runner.ClosedLoopConfig
   plan_every: 5           # 10 Hz simulation steps per planning tick (2 Hz, as UAD)
   yield_time: 2.0         # s: a pedestrian waits at the kerb for an ego closer than this

@@ -25,6 +25,9 @@ run_name: ${hydra:runtime.choices.experiment}
 seed: 42
 # null | a checkpoint path | a run directory | "last" (newest last.ckpt of this run_name)
 ckpt_path: null
+# null | a checkpoint or run directory whose model weights start the fit (fresh optimiser and schedule:
+# fine-tuning, as each on-policy aggregation round does); ckpt_path (resume) wins when both are set
+init_from: null
 # evaluate the best checkpoint on the val split after fitting
 evaluate: true
 # then drive it in the synthetic town (uad.closed_loop, docs/closed_loop.md): false | true (the default

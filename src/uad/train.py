@@ -51,7 +51,10 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
         backbone_lr_mult=cfg.backbone_lr_mult,
         metrics=OmegaConf.to_container(cfg.metrics, resolve=True),
     )
-    if lit.model.plan_prior is not None and not ckpt_path:  # a resumed run's checkpoint carries it
+    init_from = resolve_ckpt_path(cfg.get("init_from"), cfg.paths.log_dir, cfg.task_name, cfg.run_name)
+    if init_from and not ckpt_path:
+        init_weights(lit, init_from, model_cfg)
+    elif lit.model.plan_prior is not None and not ckpt_path:  # a resumed run's checkpoint carries it
         lit.model.fit_plan_prior(datamodule.dataset("train").planning_inputs(), seed=cfg.seed)
     callbacks = instantiate_callbacks(cfg.get("callbacks"))
     loggers = instantiate_loggers(cfg.get("logger"))
@@ -115,6 +118,18 @@ def _checkpoint_to_evaluate(trainer: L.Trainer, output_dir: Path) -> str:
     final = output_dir / "checkpoints" / "final.ckpt"
     trainer.save_checkpoint(final)
     return str(final)
+
+
+def init_weights(lit: UADLitModule, ckpt_path: str, model_cfg: dict) -> None:
+    """`init_from`: start the fit from a checkpoint's model weights (a fresh optimiser, schedule and
+    step count: fine-tuning, e.g. an aggregation round), refusing a checkpoint of another architecture."""
+    checkpoint = load_checkpoint(ckpt_path)
+    diffs = config_differences(checkpoint["hyper_parameters"]["model"], model_cfg)
+    if diffs:
+        raise ValueError(f"init_from={ckpt_path}: its model config differs:\n  " + "\n  ".join(diffs))
+    state = {k[len("model.") :]: v for k, v in checkpoint["state_dict"].items() if k.startswith("model.")}
+    lit.model.load_state_dict(state)
+    rank_zero_info(f"model weights initialised from {ckpt_path}")
 
 
 def _continue_run(cfg: DictConfig, ckpt_path: str, model_cfg: dict) -> None:

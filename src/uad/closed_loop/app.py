@@ -50,7 +50,14 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
     out = Path(out_dir or cfg.paths.output_dir) / "closed_loop"
     log(f"{len(routes)} routes ({cfg.routes}): " + ", ".join(f"{r.name} {'/'.join(r.turns)}" for r in routes))
     summaries, results = evaluate_agents(
-        agents, routes, sim, out, bool(cfg.animate), OmegaConf.to_container(cfg.animation, resolve=True), log
+        agents,
+        routes,
+        sim,
+        out,
+        bool(cfg.animate),
+        OmegaConf.to_container(cfg.animation, resolve=True),
+        log,
+        int(cfg.get("workers", 1)),
     )
     titles = {a.name: a.title for a in agents}
     header = (
@@ -71,13 +78,8 @@ def closed_loop_after_fit(
     """train.py's `closed_loop=true` (or `=<route set name>`): the UAD agent of the trained checkpoint
     on the default (or named) routes of conf/closed_loop.yaml (plus dotlist `overrides`), written
     under the training run dir and logged as `closed_loop/*` to every logger; returns those metrics."""
-    from uad import CONFIG_DIR
-
-    cfg = OmegaConf.load(Path(CONFIG_DIR) / "closed_loop.yaml")
+    cfg = closed_loop_config([*([f"routes={routes}"] if isinstance(routes, str) else []), *overrides])
     cfg.agent = ["uad"]
-    if isinstance(routes, str):
-        cfg.routes = routes
-    cfg = OmegaConf.merge(cfg, OmegaConf.from_dotlist(list(overrides)))
     summary = run_closed_loop(cfg, ckpt_path=ckpt_path, out_dir=output_dir, log=log)["uad"]
     metrics = {
         f"closed_loop/{k}": float(summary[k]) for k in ("ds", "rc", "rc_in_lanes", "penalty", "outside_share")
@@ -86,3 +88,36 @@ def closed_loop_after_fit(
     for logger in loggers:
         logger.log_metrics(metrics, step=step)
     return metrics
+
+
+def val_drive(ckpt_path: str, out_dir, routes: str, overrides=(), workers: int = 1, log=print) -> dict:
+    """The UAD agent of a checkpoint on one route set of conf/closed_loop.yaml; its summary."""
+    cfg = closed_loop_config(overrides)
+    cfg.agent, cfg.routes, cfg.animate, cfg.workers = ["uad"], routes, False, int(workers)
+    return run_closed_loop(cfg, ckpt_path=ckpt_path, out_dir=out_dir, log=log)["uad"]
+
+
+def closed_loop_config(overrides=()) -> DictConfig:
+    """conf/closed_loop.yaml with dotlist overrides (outside a Hydra app: no paths interpolation)."""
+    from uad import CONFIG_DIR
+
+    cfg = OmegaConf.load(Path(CONFIG_DIR) / "closed_loop.yaml")
+    return OmegaConf.merge(cfg, OmegaConf.from_dotlist(list(overrides)))
+
+
+def run_aggregation_config(cfg: DictConfig, log=print) -> list[dict]:
+    """`scripts/aggregate.py`: on-policy aggregation rounds (conf/aggregate.yaml)."""
+    from uad.closed_loop.aggregation import AggregationConfig, run_aggregation
+
+    config = AggregationConfig(**OmegaConf.to_container(cfg.aggregation, resolve=True))
+    overrides = [f"experiment={cfg.experiment}", *cfg.train_overrides]
+    closed = list(cfg.closed_loop_overrides)
+
+    def score(ckpt, out_dir):
+        return val_drive(ckpt, out_dir, cfg.val_routes, closed, config.workers, log)
+
+    init = resolve_ckpt_path(cfg.init_ckpt, cfg.paths.log_dir, "train", "**")
+    sim = ClosedLoopConfig.from_dict(OmegaConf.to_container(closed_loop_config(closed).sim, resolve=True))
+    return run_aggregation(
+        config, cfg.paths.output_dir, overrides, score, init, list(cfg.finetune_overrides), sim, log
+    )

@@ -158,7 +158,11 @@ def check_plan(plan, agent) -> np.ndarray:
     return np.round(plan, 3)
 
 
-def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, recorder=None) -> RouteResult:
+def run_route(
+    agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, recorder=None, recording=None
+) -> RouteResult:
+    """Drive `agent` on one route; `recorder` draws the animation, `recording` (a `DriveRecording`)
+    labels every tick with its teacher, may hand ticks to it, disturbs the control and logs the drive."""
     cfg = config or ClosedLoopConfig()
     timing = {"render": 0.0, "model": 0.0, "simulation": 0.0, "animation": 0.0, "ticks": 0}
     statuses, plans = [], []  # per tick, for the departure share (uad.closed_loop.situations)
@@ -178,6 +182,8 @@ def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, re
     state = model.state_at_origin(*world.ego_pose, world.ego_speed)
     controller = TrajectoryController(cfg.controller, cfg.vehicle)
     agent.reset(world if agent.privileged else None)
+    if recording is not None:
+        recording.start(world, spec, warm, cfg.plan_every, cfg.yield_time, agent.name)
     monitor = RouteMonitor(world, spec.length, cfg.score)
     situations = route_situations(world, monitor.start, spec.length)
     step, end, last_tick = 0, None, None
@@ -197,6 +203,8 @@ def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, re
             batch = observer.batch(seen, command)
             with torch_threads(cfg.torch_threads):
                 plan = check_plan(agent.plan(batch), agent)
+                if recording is not None:
+                    plan = recording.tick(world, step, plan, command, seen)
             statuses.append(smooth)
             last_tick = (world.ego_speed, world.ego_pose[2])
             plans.append(plan)
@@ -218,9 +226,13 @@ def run_route(agent, spec: RouteSpec, config: ClosedLoopConfig | None = None, re
             now - plan_time,
             to_frame(np.array(origin[:2]), pose),
         )
+        if recording is not None:
+            control = recording.control(now, control, world.ego_speed)
         world.step()
         state = model.step(state, control, DT)
         world.set_ego(model.origin_pose(state), state.speed)
+        if recording is not None:
+            recording.step(world)
         end = monitor.update(world, now + DT)
         step += 1
         timing["simulation"] += time.perf_counter() - t3

@@ -41,12 +41,21 @@ from uad.data.synthetic.simulation import DT, GROUP_REASON, WARMUP
 from uad.data.synthetic.spawn import spawn
 from uad.data.synthetic.traffic import Movers, Objects, step_movers
 
+# s: the expert looks this far ahead at crossing pedestrians (its rollouts and, in closed loop, its warm-up)
+EXPERT_ANTICIPATION = 2.0
+PIECE_LENGTH = 4.5  # m: in closed loop, longer moving footprints enter the corridor tests as pieces this long
+EXPERT_FORESIGHT = 3.0  # s of other vehicles' future footprints its rollouts see (the plan's horizon)
+RELEVANT_RANGE = 80.0  # m: objects further from every mover cannot enter a corridor test (50 m look-ahead)
+FAR_AWAY = 1e6  # m: where vehicles that have left the town are put for the corridor tests
+FUTURE_STEP = 1.0  # s between the future footprints of other vehicles in the expert's rollouts
+
 
 class TownWorld:
     def __init__(
         self, seed: int, index: int, variation: int = 0, yield_time: float = 2.0, reactive: bool = True
     ):
         rng = np.random.default_rng([int(seed), int(index)])
+        self.reactive = bool(reactive)
         self.network = generate_network(rng)
         ego = plan_ego(self.network, rng)
         spawned = spawn(self.network, rng, ego.route, ego.v_init, ego.v0)
@@ -74,6 +83,9 @@ class TownWorld:
             stop_s=np.array([v[5] for v in vehicles] + [np.inf]),
             stop_time=np.array([v[6] for v in vehicles] + [0.0]),
         )
+        # in closed loop a vehicle at the end of its path leaves the town (its path ends at the map's
+        # edge or after a 20 s scene's worth of driving; standing there it would block a lane for good)
+        self.path_end = np.array([v[1].length - 0.5 if reactive else np.inf for v in vehicles])
         self.w_ids = np.array([w[0] for w in spawned.walkers], dtype=np.int64)
         self.walkers = ReactiveWalkers([w[1] for w in spawned.walkers], -WARMUP, yield_time, reactive)
         if reactive:
@@ -118,10 +130,15 @@ class TownWorld:
         xy, yaw, speed = np.zeros((n, 2)), np.zeros(n), np.zeros(n)
         m_xy, m_yaw = self.movers.pose()
         xy[self.v_ids], yaw[self.v_ids], speed[self.v_ids] = m_xy[:-1], m_yaw[:-1], self.movers.v[:-1]
+        xy[self.v_ids[self.gone(self.movers)]] = np.nan
         xy[self.w_ids], yaw[self.w_ids], speed[self.w_ids] = self.walkers.state()
         xy[self.s_ids], yaw[self.s_ids] = self.static_xy, self.static_yaw
         xy[self.absent] = np.nan
         return xy, yaw, speed
+
+    def gone(self, movers: Movers) -> np.ndarray:
+        """bool [V]: the vehicles that have left the town (reached the end of their path)."""
+        return movers.s[:-1] >= self.path_end
 
     def ego_box(self, pose=None) -> np.ndarray:
         """The ego body [5] (centre x, y, length, width, yaw) in the world."""
@@ -136,8 +153,10 @@ class TownWorld:
         self.time += DT
 
     def step_as_expert(self) -> None:
-        """Warm-up: the ego is the town's expert (its IDM mover on the route), as in the open-loop data."""
-        self._step(self.movers, self.walkers, None, None)
+        """Warm-up: the ego is the town's expert (its IDM mover on the route), as in the open-loop data;
+        in closed loop (`reactive`) it anticipates crossing pedestrians as the expert's plans do, so the
+        car is not handed over already too close to a pedestrian stepping into its lane."""
+        self._step(self.movers, self.walkers, None, None, EXPERT_ANTICIPATION if self.reactive else 0.0)
         xy, yaw = self.movers.pose()
         self.set_ego((xy[-1, 0], xy[-1, 1], yaw[-1]), self.movers.v[-1])
         self.time += DT
@@ -151,17 +170,25 @@ class TownWorld:
         self.tracker.update(self.ego_pose[:2])
 
     def _step(
-        self, movers: Movers, walkers: ReactiveWalkers, ego_pose, ego_speed, anticipate: float = 0.0
+        self,
+        movers: Movers,
+        walkers: ReactiveWalkers,
+        ego_pose,
+        ego_speed,
+        anticipate: float = 0.0,
+        foresee: float = 0.0,
     ) -> None:
         """One IDM + walker step; ego_pose None = the ego row is an IDM mover (expert, rollouts).
         `anticipate` > 0 stretches every crossing pedestrian's footprint over where it walks in that
         many seconds (IDM only sees what is in the corridor now, so a pedestrian stepping into the
-        lane from the far side would be seen too late)."""
+        lane from the far side would be seen too late); `foresee` > 0 adds where every vehicle ahead
+        of the ego will be on its path within that many seconds (`_with_futures`)."""
         external = ego_pose is not None
         if external:  # the ego row follows the actual ego: its arc length and speed
             movers.s[-1], movers.v[-1] = self.tracker.s, ego_speed
         xy, yaw = movers.pose()
         centre = xy.copy()
+        centre[:-1][self.gone(movers)] = FAR_AWAY  # nothing sees a vehicle that has left
         if ego_pose is not None:
             centre[-1], yaw = self.ego_box(ego_pose)[:2], np.append(yaw[:-1], ego_pose[2])
         else:
@@ -172,8 +199,8 @@ class TownWorld:
         if anticipate > 0 and walkers.n:
             reach = np.where(walkers.crossing(), w_speed * anticipate, 0.0)  # (P,)
             w_xy = w_xy + 0.5 * reach[:, None] * np.stack([np.cos(w_yaw), np.sin(w_yaw)], 1)
-            length = length.copy()
             rows = len(self.v_ids) + 1 + np.arange(walkers.n)
+            length = length.copy()
             length[rows] = length[rows] + reach
         objects = Objects(
             xy=np.concatenate([centre, w_xy, self.static_xy]),
@@ -185,11 +212,50 @@ class TownWorld:
             mover=self._mover,
             static=self._static,
         )
+        if foresee > 0:
+            objects = self._with_futures(objects, movers, ego_pose, foresee)
+        if self.reactive:
+            objects = split_long(objects)
+        objects = near_movers(objects, xy)
         ego_s = self.tracker.s if external else float(movers.s[-1])
         step_movers(movers, objects, DT)
         walkers.advance(DT, ego_pose, ego_speed, ego_s)
 
-    def expert_rollout(self, steps: int, every: int, anticipate: float = 2.0) -> np.ndarray:
+    def _with_futures(self, objects: Objects, movers: Movers, ego_pose, horizon: float) -> Objects:
+        """`objects` plus, for every moving vehicle not behind the ego, where it will be on its own path
+        at its current speed within `horizon` seconds: one footprint per FUTURE_STEP, stretched back
+        over the distance covered in that step, so the copies sweep the way without gaps (same mover,
+        so it never brakes for itself). The corridor test sees footprints now; a car that comes fast
+        from a side road into the junction the ego turns through, or a bus whose body sweeps across
+        the next lane in a tight turn, is then seen while the ego can still wait outside its way (in a
+        crossing conflict the ego yields)."""
+        v = len(self.v_ids)
+        heading = np.array([math.cos(ego_pose[2]), math.sin(ego_pose[2])])
+        along = (objects.xy[:v] - np.array(ego_pose[:2])) @ heading
+        rows = np.flatnonzero((movers.v[:-1] > 0.5) & (along > 0) & ~self.gone(movers))
+        if not len(rows):
+            return objects
+        steps = int(horizon / FUTURE_STEP + 1e-9)
+        covered = movers.v[rows] * FUTURE_STEP  # (R,) m per step
+        xy, yaw = [], []
+        for t in np.arange(1, steps + 1) * FUTURE_STEP:
+            p, h = movers.pose(movers.s + movers.v * t)
+            back = -0.5 * covered[:, None] * np.stack([np.cos(h[rows]), np.sin(h[rows])], 1)
+            xy.append(p[rows] + back)
+            yaw.append(h[rows])
+        rep = np.tile(rows, steps)
+        return Objects(
+            xy=np.concatenate([objects.xy, *xy]),
+            yaw=np.concatenate([objects.yaw, *yaw]),
+            length=np.concatenate([objects.length, objects.length[rep] + np.tile(covered, steps)]),
+            width=np.concatenate([objects.width, objects.width[rep]]),
+            speed=np.concatenate([objects.speed, objects.speed[rep]]),
+            group=np.concatenate([objects.group, objects.group[rep]]),
+            mover=np.concatenate([objects.mover, objects.mover[rep]]),
+            static=np.concatenate([objects.static, objects.static[rep]]),
+        )
+
+    def expert_rollout(self, steps: int, every: int, anticipate: float = EXPERT_ANTICIPATION) -> np.ndarray:
         """The town expert's future from now (privileged): a copy of the world runs `steps` steps with
         the ego as the IDM mover on its route from its current arc length and speed; returns the ego's
         world positions [steps // every, 2] every `every` steps. The rollout's ego anticipates crossing
@@ -200,7 +266,43 @@ class TownWorld:
         movers.s[-1], movers.v[-1] = self.tracker.s, self.ego_speed
         out = []
         for i in range(1, steps + 1):
-            self._step(movers, walkers, None, None, anticipate)
+            self._step(movers, walkers, None, None, anticipate, EXPERT_FORESIGHT)
             if i % every == 0:
                 out.append(movers.pose()[0][-1].copy())
         return np.array(out)
+
+
+def near_movers(objects: Objects, mover_xy: np.ndarray, radius: float = RELEVANT_RANGE) -> Objects:
+    """The objects within `radius` of some mover: the corridor tests look 50 m ahead along a path,
+    so nothing further can block or slow a mover, and dropping it changes no result (the tests are
+    per object), only the cost (movers x look-ahead points x objects)."""
+    d2 = ((objects.xy[:, None] - mover_xy[None]) ** 2).sum(-1).min(1)  # (J,)
+    keep = np.flatnonzero(d2 < radius**2)
+    if len(keep) == len(d2):
+        return objects
+    return Objects(**{k: getattr(objects, k)[keep] for k in objects.__dataclass_fields__})
+
+
+def split_long(objects: Objects, piece: float = PIECE_LENGTH) -> Objects:
+    """Each moving footprint longer than `piece` as rigid pieces of at most that length along its
+    axis (same mover, yaw and speed). The corridor test measures an object from its centre, which for
+    an 11 m bus swinging through a tight turn misses the corner that sweeps into the next lane."""
+    count = np.where(objects.static, 1, np.ceil(objects.length / piece - 1e-9).astype(int)).clip(min=1)
+    if (count == 1).all():
+        return objects
+    rows = np.repeat(np.arange(len(count)), count)
+    k = np.concatenate([np.arange(c) for c in count])  # piece index within its object
+    n = count[rows]
+    part = objects.length[rows] / n
+    offset = (k + 0.5) * part - 0.5 * objects.length[rows]  # piece centre along the axis
+    yaw = objects.yaw[rows]
+    return Objects(
+        xy=objects.xy[rows] + offset[:, None] * np.stack([np.cos(yaw), np.sin(yaw)], 1),
+        yaw=yaw,
+        length=part,
+        width=objects.width[rows],
+        speed=objects.speed[rows],
+        group=objects.group[rows],
+        mover=objects.mover[rows],
+        static=objects.static[rows],
+    )

@@ -6,6 +6,12 @@ its own cache, nothing large is pickled to workers); pixels are rendered on dema
 on disk. With a `labeler` the sample also gets `rois` and `bev_mask` (computed after everything else).
 The cameras are a rig of conf/rig/ (`rig`: a name, a rig YAML or its mapping; default the nuScenes six);
 N in `images [Q, N, 3, H, W]` and `meta["camera_names"]` follow it.
+
+The train split may add driven samples after its clean ones (DESIGN.md §11): `recovery` (a
+`uad.closed_loop.recovery.RecoveryConfig` mapping: the expert's disturbed drives, recorded once into a
+round file) and `driven` (paths of drive rounds, e.g. on-policy aggregation rounds). Each is replayed
+(`uad.data.synthetic.driven`) and rendered like a clean sample; its label is the expert's plan from the
+ego's actual state. Val and test never read them, so their samples stay exactly as without.
 """
 
 from __future__ import annotations
@@ -25,6 +31,7 @@ from uad.data import batch as contract
 from uad.data.rig import load_rig
 from uad.data.synthetic import targets
 from uad.data.synthetic.cache import SampleCache
+from uad.data.synthetic.driven import DrivenScene, episode_key, load_round, replay, sample_index
 from uad.data.synthetic.render import (
     BARRIER,
     BUILDING,
@@ -81,6 +88,8 @@ class SyntheticTownDataset(Dataset):
         render_range: float = 100.0,
         scene_cache: int = 64,
         rig="nuscenes",
+        recovery: Mapping | None = None,
+        driven: list | None = None,
     ):
         num_scenes = dict(DEFAULT_SCENES if num_scenes is None else num_scenes)
         seeds = dict(DEFAULT_SEEDS if seeds is None else seeds)
@@ -125,6 +134,10 @@ class SyntheticTownDataset(Dataset):
             tag += f"-rig-{self.rig.rig.name}-{hashlib.sha1(repr(self.rig.rig).encode()).hexdigest()[:8]}"
         self.cache = SampleCache(cache_dir, tag) if cache_dir else None
         self.scene_cache = int(scene_cache)
+        self.rounds, self.round_paths = (
+            self._driven_rounds(recovery, driven) if split == "train" else ([], [])
+        )
+        self.driven_index = sample_index(self.rounds)
         self._scenes: OrderedDict = OrderedDict()
         self._renderer = None
         self.timings = {
@@ -136,35 +149,67 @@ class SyntheticTownDataset(Dataset):
             "samples": 0,
         }
 
-    def __len__(self) -> int:
+    def _driven_rounds(self, recovery, driven) -> tuple[list, list]:
+        paths = [str(p) for p in (driven or [])]
+        if recovery:
+            from uad.closed_loop.recovery import RecoveryConfig, recovery_round
+
+            config = RecoveryConfig(**dict(recovery))
+            if config.episodes:
+                paths.insert(0, str(recovery_round(config)))
+        return [load_round(p) for p in paths], paths
+
+    @property
+    def num_clean(self) -> int:
         return self.num_scenes * KEYFRAMES
+
+    def __len__(self) -> int:
+        return self.num_clean + len(self.driven_index)
 
     def __getstate__(self):  # workers rebuild scenes themselves instead of unpickling them
         state = dict(self.__dict__)
         state["_scenes"], state["_renderer"] = OrderedDict(), None
         return state
 
-    def scene(self, index: int) -> Scene:
-        """The simulated scene `index` of this split (cached, least recently used dropped first)."""
+    def scene(self, index) -> Scene:
+        """The simulated scene `index` of this split, or the replayed drive ("driven", round, episode)
+        (cached, least recently used dropped first)."""
         if index in self._scenes:
             self._scenes.move_to_end(index)
             return self._scenes[index]
         start = time.perf_counter()
-        scene = simulate_scene(self.seed, index, name=f"town-{self.split}-{index:04d}", keyframes=KEYFRAMES)
+        if isinstance(index, tuple):
+            scene = replay(self.rounds[index[1]]["episodes"][index[2]])
+        else:
+            scene = simulate_scene(
+                self.seed, index, name=f"town-{self.split}-{index:04d}", keyframes=KEYFRAMES
+            )
         self.timings["simulate"] += time.perf_counter() - start
         self._scenes[index] = scene
         while len(self._scenes) > self.scene_cache:
             self._scenes.popitem(last=False)
         return scene
 
-    def locate(self, index: int) -> tuple[int, int]:
+    def locate(self, index: int) -> tuple:
+        """(scene key, keyframe) of sample `index`: a clean scene index, or ("driven", round, episode)."""
         if not 0 <= index < len(self):
             raise IndexError(f"synthetic town {self.split}: index {index} out of range [0, {len(self)})")
-        return divmod(int(index), KEYFRAMES)
+        if index < self.num_clean:
+            return divmod(int(index), KEYFRAMES)
+        r, e, t = self.driven_index[index - self.num_clean]
+        ticks = self.rounds[r]["episodes"][e]["ticks"]
+        every, warm = (
+            self.rounds[r]["episodes"][e]["plan_every"],
+            self.rounds[r]["episodes"][e]["warmup_steps"],
+        )
+        return ("driven", r, e), (warm + int(ticks[t]["step"])) // every
 
     def sample_token(self, index: int) -> str:
         """The token of sample `index` without simulating or rendering it (pseudo-label resume)."""
         scene_index, frame = self.locate(index)
+        if isinstance(scene_index, tuple):
+            episode = self.rounds[scene_index[1]]["episodes"][scene_index[2]]
+            return f"driven-{episode_key(episode)}-{frame:03d}"
         return f"town-{self.split}-{scene_index:04d}-{frame:02d}"
 
     def __getitem__(self, index: int) -> dict:
@@ -173,11 +218,10 @@ class SyntheticTownDataset(Dataset):
 
     def _get(self, index: int) -> dict:
         start = time.perf_counter()
-        scene_index, frame = self.locate(index)
         token = self.sample_token(index)
         raw = self.cache.load(token) if self.cache else None
         if raw is None:
-            raw = self._build(scene_index, frame)
+            raw = self._build(index)
             if self.cache:
                 self.cache.save(token, raw)
         sample = {k: v for k, v in raw.items() if k != "rgb_u8"}
@@ -208,7 +252,8 @@ class SyntheticTownDataset(Dataset):
         scene_index, frame = self.locate(index)
         scene = self.scene(scene_index)
         pose = targets.ego_pose(scene, frame)
-        traj, mask = targets.trajectory(scene, frame)
+        driven = isinstance(scene, DrivenScene)
+        traj, mask = scene.label(frame) if driven else targets.trajectory(scene, frame)
         boxes = targets.actor_boxes(scene, frame, pose, self.rig.lidar_height)
         keep = targets.in_range(boxes, self.box_range)
         frames = [max(frame - self.queue_length + 1 + q, 0) for q in range(self.queue_length)]
@@ -216,7 +261,12 @@ class SyntheticTownDataset(Dataset):
         out = {
             "ego_motion": targets.ego_motion(scene, frames, frame),
             "ego_status": targets.ego_status(scene, frame, contract.EGO_STATUS_FIELDS),
-            "command": command_from_trajectory(traj[None], mask[None])[0],
+            # a drive has the route's command, as the agent is handed in closed loop
+            "command": (
+                torch.tensor(int(scene.commands[frame]))
+                if driven
+                else command_from_trajectory(traj[None], mask[None])[0]
+            ),
             "gt_traj": traj,
             "gt_traj_mask": mask,
             "gt_boxes_3d": {
@@ -225,7 +275,7 @@ class SyntheticTownDataset(Dataset):
                 "instance": torch.from_numpy(keep).long(),
             },
             "meta": {
-                "token": f"town-{self.split}-{scene_index:04d}-{frame:02d}",
+                "token": self.sample_token(index),
                 "scene": scene.name,
                 "frame": frame,
                 "timestamp": 0.5 * frame,
@@ -244,10 +294,10 @@ class SyntheticTownDataset(Dataset):
             out["drivable_boundary"] = targets.drivable_boundary(scene, frame)
         return out, scene, frames, keep
 
-    def _build(self, scene_index: int, frame: int) -> dict:
-        self.scene(scene_index)  # simulate first, so that its time is not counted as targets
+    def _build(self, index: int) -> dict:
+        self.scene(self.locate(index)[0])  # simulate first, so that its time is not counted as targets
         t0 = time.perf_counter()
-        sample, scene, frames, keep = self._annotate(scene_index * KEYFRAMES + frame, rasters=True)
+        sample, scene, frames, keep = self._annotate(index, rasters=True)
         t1 = time.perf_counter()
         rendered, rows = self.render(scene, frames)
         t2 = time.perf_counter()

@@ -98,7 +98,7 @@ def step_movers(movers: Movers, objects: Objects, dt: float) -> tuple[np.ndarray
     if len(cols):
         owner = objects.mover[cols]  # mover index of each mover object
         blocked_by = np.zeros((n, n), dtype=bool)  # (V, V): v is blocked by mover w
-        blocked_by[:, owner] = blocking[:, cols]
+        np.logical_or.at(blocked_by, (slice(None), owner), blocking[:, cols])  # a mover may have several rows
         goes_first = blocked_by & blocked_by.T & (np.arange(n)[:, None] < np.arange(n)[None])
         mutual[:, cols] = goes_first[:, owner]
     blocking &= ~mutual

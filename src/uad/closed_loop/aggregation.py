@@ -1,0 +1,170 @@
+"""On-policy aggregation (DAgger) with the town's expert as the teacher (DESIGN.md §11).
+
+Round 0 fits the training recipe (`train.py` with `train_overrides`) or starts from `init_ckpt`. Each
+round r >= 1 then drives the latest checkpoint closed loop on routes of a *training* town seed
+(`round_routes`: scene indices of their own per round, never a route set's seed), with the expert
+labelling every tick from the ego's actual state and, in a share `mix[r]` of the ticks, driving
+(DAgger's beta); the drives become one round file (`rounds/round_<r>.json`, a key per tick, no pixels,
+with the checkpoint and routes as provenance). The recipe is then fine-tuned from the latest weights
+(`init_from`) for `finetune_steps` on the clean data, its recovery data and every round so far, and
+driven on the validation route set (`val_routes`, a town seed of its own): `aggregation.md` is the
+per-round table. Every fit is a `train.py` run in its own directory (`round_<r>/train`), with its
+config and the rounds it read in `config_resolved.yaml`.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from uad.closed_loop.parallel import map_routes
+from uad.closed_loop.recording import DriveRecording
+from uad.closed_loop.routes import RouteSetConfig, build_route_set
+from uad.closed_loop.runner import ClosedLoopConfig, run_route
+
+COLUMNS = ("ds", "rc", "penalty", "outside_share")
+
+
+@dataclass
+class AggregationConfig:
+    rounds: int = 2  # aggregation rounds after the initial fit
+    routes_per_round: int = 12  # training routes driven per round
+    route_length: float = 150.0  # m
+    town_seed: int = 1001  # a training town seed
+    first_index: int = 3000  # round r scans scene indices from first_index + (r - 1) * index_stride
+    index_stride: int = 1000
+    mix: list = field(default_factory=lambda: [0.5, 0.25])  # per round: share of ticks the expert drives
+    finetune_steps: int = 600  # optimiser steps per round, from the previous round's weights
+    takeover_distance: float = 2.0  # m from the route beyond which the expert drives (a safety driver)
+    workers: int = 2  # routes driven in parallel processes
+
+    def __post_init__(self):
+        if self.rounds < 0 or self.routes_per_round < 1 or self.finetune_steps < 1:
+            raise ValueError(
+                "aggregation: need rounds >= 0, routes_per_round >= 1 and finetune_steps >= 1, got "
+                f"{self.rounds}, {self.routes_per_round}, {self.finetune_steps}"
+            )
+        if len(self.mix) < self.rounds or any(not 0 <= float(m) <= 1 for m in self.mix):
+            raise ValueError(
+                f"aggregation: mix needs one share in [0, 1] per round ({self.rounds}), got {list(self.mix)}"
+            )
+
+
+def round_routes(config: AggregationConfig, round_index: int) -> list:
+    """The training routes of round `round_index` (>= 1): their own scene indices per round."""
+    start = config.first_index + (round_index - 1) * config.index_stride
+    routes = RouteSetConfig(
+        town_seed=config.town_seed,
+        count=config.routes_per_round,
+        length=config.route_length,
+        first_index=start,
+        reserved_seeds=(),
+    )
+    return build_route_set(routes, limit=config.index_stride)
+
+
+def drive_round(
+    agent, routes: list, mix: float, sim: ClosedLoopConfig, workers: int = 1, takeover: float = float("inf")
+) -> list[dict]:
+    """The agent drives every route with the expert as teacher; returns the recorded episodes."""
+    from uad.closed_loop.agents import ExpertAgent
+
+    def drive(spec):
+        rng = np.random.default_rng([int(spec.seed), int(spec.index), int(round(1000 * mix))])
+        recording = DriveRecording(teacher=ExpertAgent(), mix=mix, rng=rng, takeover_distance=takeover)
+        result = run_route(agent, spec, sim, recording=recording)
+        return recording.episode(result)
+
+    return map_routes(drive, routes, workers)
+
+
+def train_round(out_dir: Path, overrides: list[str], log=print) -> str:
+    """One `train.py` fit into `out_dir`; returns the checkpoint it evaluated (its last weights)."""
+    command = [sys.executable, "-m", "uad.train", *overrides, f"hydra.run.dir={out_dir}"]
+    log("$ " + " ".join(command[1:]))
+    subprocess.run(command, check=True)
+    for name in ("last.ckpt", "final.ckpt"):
+        path = out_dir / "checkpoints" / name
+        if path.is_file():
+            return str(path)
+    raise FileNotFoundError(f"aggregation: the fit in {out_dir} wrote no checkpoints/last.ckpt")
+
+
+def run_aggregation(
+    config: AggregationConfig,
+    out_dir,
+    train_overrides: list[str],
+    val_score,
+    init_ckpt: str | None = None,
+    finetune_overrides: tuple = (),
+    sim: ClosedLoopConfig | None = None,
+    log=print,
+) -> list[dict]:
+    """The whole loop (module doc); `val_score(ckpt, round dir)` returns the val route set summary.
+    Returns one row per round and writes aggregation.json / aggregation.md into `out_dir`."""
+    from uad.closed_loop.agents import UADAgent
+    from uad.data.synthetic.driven import save_round
+
+    out, sim = Path(out_dir), sim or ClosedLoopConfig()
+    out.mkdir(parents=True, exist_ok=True)
+    ckpt = init_ckpt or train_round(out / "round_0" / "train", list(train_overrides), log)
+    rows = [_row(0, ckpt, [], val_score(ckpt, out / "round_0"))]
+    _write(out, rows, config)
+    rounds: list[str] = []
+    for r in range(1, config.rounds + 1):
+        routes = round_routes(config, r)
+        mix = float(config.mix[r - 1])
+        log(f"round {r}: {Path(ckpt).name} drives {len(routes)} training routes (expert drives {mix:.0%})")
+        episodes = drive_round(UADAgent(ckpt), routes, mix, sim, config.workers, config.takeover_distance)
+        provenance = {"round": r, "checkpoint": ckpt, "routes": [s.name for s in routes], "mix": mix}
+        rounds.append(
+            str(save_round(out / "rounds" / f"round_{r}.json", "aggregation", episodes, provenance))
+        )
+        overrides = [
+            *train_overrides,
+            *finetune_overrides,
+            f"init_from={ckpt}",
+            f"trainer.max_steps={config.finetune_steps}",
+            "data.dataset.driven=[" + ",".join(rounds) + "]",
+        ]
+        ckpt = train_round(out / f"round_{r}" / "train", overrides, log)
+        rows.append(_row(r, ckpt, episodes, val_score(ckpt, out / f"round_{r}")))
+        _write(out, rows, config)
+    return rows
+
+
+def _row(r: int, ckpt: str, episodes: list, summary: dict) -> dict:
+    ticks = sum(len(e["ticks"]) for e in episodes)
+    expert = sum(t["teacher_drives"] for e in episodes for t in e["ticks"])
+    return {
+        "round": r,
+        "checkpoint": ckpt,
+        "samples_added": ticks,
+        "expert_driven_ticks": expert,
+        "train_route_ds": float(np.mean([e["ds"] for e in episodes])) if episodes else None,
+        **{k: float(summary[k]) for k in COLUMNS},
+        "ends": summary["ends"],
+    }
+
+
+def _write(out: Path, rows: list[dict], config: AggregationConfig) -> None:
+    (out / "aggregation.json").write_text(json.dumps({"config": asdict(config), "rounds": rows}, indent=2))
+    lines = [
+        "| round | samples added | expert-driven ticks | DS on its training routes | val DS | val RC | "
+        "penalty | outside lanes | completed / blocked / timeout / deviated |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---|",
+    ]
+    for row in rows:
+        ends = row["ends"]
+        train_ds = "–" if row["train_route_ds"] is None else f"{row['train_route_ds']:.1f}"
+        lines.append(
+            f"| {row['round']} | {row['samples_added']} | {row['expert_driven_ticks']} | {train_ds} | "
+            f"{row['ds']:.1f} | {row['rc']:.1f} | {row['penalty']:.2f} | {100 * row['outside_share']:.1f} % | "
+            f"{ends['completed']} / {ends['blocked']} / {ends['timeout']} / {ends['route_deviation']} |"
+        )
+    (out / "aggregation.md").write_text("\n".join(lines) + "\n")

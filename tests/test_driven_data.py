@@ -1,0 +1,234 @@
+"""Driven training data (DESIGN.md §11): recovery drives and aggregation rounds recorded in closed loop,
+replayed exactly, rendered like clean samples and labelled with the expert's plan from the actual state."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from uad.closed_loop import ClosedLoopConfig, run_route
+from uad.closed_loop.agents import ExpertAgent
+from uad.closed_loop.disturbance import DisturbanceConfig, Disturber
+from uad.closed_loop.evaluate import evaluate_agents
+from uad.closed_loop.recording import DriveRecording
+from uad.closed_loop.recovery import RecoveryConfig, recovery_round, recovery_routes
+from uad.closed_loop.routes import RouteSetConfig, RouteSpec, build_route_set
+from uad.closed_loop.vehicle import Control
+from uad.closed_loop.world import TownWorld
+from uad.data.synthetic import SyntheticTownDataset
+from uad.data.synthetic.driven import load_round, replay, save_round
+
+SIZE = (64, 112)
+
+
+def recovery(tmp_path, **overrides) -> dict:
+    """A small recovery config: two 60 m drives on the train town, recorded into tmp_path."""
+    return {"episodes": 2, "length": 60.0, "min_turns": 0, "workers": 1, "dir": str(tmp_path), **overrides}
+
+
+class WatchedRecording(DriveRecording):
+    """Also keeps what the live world looked like at every tick, to compare with the replay."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.seen = []
+
+    def tick(self, world, step, plan, command, status):
+        xy, yaw, _ = world.actor_state()
+        self.seen.append((np.array(world.ego_pose), xy.copy(), yaw.copy()))
+        return super().tick(world, step, plan, command, status)
+
+
+def digest(sample: dict) -> str:
+    h = hashlib.sha1()
+    keys = ("images", "lidar2img", "ego_motion", "ego_status", "command", "gt_traj", "gt_traj_mask")
+    for key in (*keys, "occupancy", "drivable_boundary"):
+        h.update(sample[key].contiguous().numpy().tobytes())
+    h.update(sample["gt_boxes_2d"]["boxes"].numpy().tobytes())
+    return h.hexdigest()[:16]
+
+
+def test_disturber_runs_each_kind_of_episode():
+    """steer adds an offset, speed holds throttle or brake, stop brakes to a stand, holds, then caps
+    the throttle while setting off; between episodes the controller's command passes unchanged."""
+    base = Control(0.1, 0.5, 0.0)
+    steer = Disturber(
+        DisturbanceConfig(gap=(1, 1), weights={"steer": 1}, steer=(0.2, 0.2)), np.random.default_rng(0)
+    )
+    assert steer.apply(0.5, base, 5.0) == base
+    out = steer.apply(1.0, base, 5.0)
+    assert abs(abs(out.steer - base.steer) - 0.2) < 1e-12 and out.throttle == base.throttle
+    stop = Disturber(
+        DisturbanceConfig(
+            gap=(1, 1), weights={"stop": 1}, stop_hold=(2, 2), start_throttle=(0.2, 0.2), start_time=(1, 1)
+        ),
+        np.random.default_rng(0),
+    )
+    assert stop.apply(1.0, base, 5.0) == Control(0.1, 0.0, 1.0)  # braking
+    assert stop.apply(1.5, base, 0.0) == Control(0.1, 0.0, 1.0)  # a stand: the hold starts
+    assert stop.apply(3.4, base, 0.0).brake == 1.0  # still holding
+    assert stop.apply(3.6, base, 0.0) == Control(0.1, 0.2, 0.0)  # the capped start
+    assert stop.apply(4.7, base, 1.0) == base  # over
+    assert [e["kind"] for e in stop.events] == ["stop"]
+
+
+def test_disturbance_config_names_bad_values():
+    with pytest.raises(ValueError, match="weights must map"):
+        DisturbanceConfig(weights={"swerve": 1.0})
+    with pytest.raises(ValueError, match=r"steer_time must be \[low, high\]"):
+        DisturbanceConfig(steer_time=(2.0, 1.0))
+    with pytest.raises(ValueError, match="mix > 0 hands ticks to a teacher"):
+        DriveRecording(mix=0.5)
+
+
+@pytest.mark.slow
+def test_replay_rebuilds_the_drive_and_the_label_is_the_experts_plan_from_the_disturbed_state():
+    """A disturbed expert drive, replayed from its key: the same ego poses and actors at every tick;
+    each tick's label is what the expert plans from that (off-lane, slowed) state."""
+    spec = build_route_set(
+        RouteSetConfig(town_seed=1001, count=1, length=70.0, first_index=1000, reserved_seeds=())
+    )[0]
+    cfg = DisturbanceConfig(gap=(0.5, 1.0), weights={"steer": 1, "stop": 1}, steer=(0.3, 0.3))
+    recording = WatchedRecording(disturber=Disturber(cfg, np.random.default_rng(3)))
+    result = run_route(ExpertAgent(), spec, ClosedLoopConfig(), recording=recording)
+    episode = json.loads(json.dumps(recording.episode(result)))  # through JSON, as a round file stores it
+    scene = replay(episode)
+    assert len(scene.sample_keyframes) == len(episode["ticks"]) == len(recording.seen)
+    for k, (pose, xy, yaw) in zip(scene.sample_keyframes, recording.seen):
+        np.testing.assert_array_equal([scene.ego_xy[k, 0], scene.ego_xy[k, 1], scene.ego_yaw[k]], pose)
+        np.testing.assert_array_equal(scene.actor_xy[k], xy)
+        np.testing.assert_array_equal(scene.actor_yaw[k], yaw)
+    # the disturbances took the car off the lane centre and to a stand
+    world = TownWorld(spec.seed, spec.index)
+    lateral = [
+        world.route.path.points[np.argmin(((world.route.path.points - p[:2]) ** 2).sum(1))] - p[:2]
+        for p, _, _ in recording.seen
+    ]
+    assert max(np.hypot(*np.array(lateral).T)) > 0.5
+    speeds = scene.statuses[scene.sample_keyframes, 5]
+    assert speeds.min() < 0.05 < speeds.max()
+    # labels: the expert's plan from the replayed state at three ticks, one of them standing still
+    standing = int(np.argmin(speeds))
+    for t in sorted({1, standing, len(episode["ticks"]) - 2}):
+        world = TownWorld(spec.seed, spec.index)
+        for _ in range(episode["warmup_steps"]):
+            world.step_as_expert()
+        for x, y, yaw, speed in episode["poses"][: episode["ticks"][t]["step"]]:
+            world.step()
+            world.set_ego((x, y, yaw), speed)
+        expert = ExpertAgent()
+        expert.reset(world)
+        np.testing.assert_allclose(episode["ticks"][t]["label"], expert.plan(None), atol=1e-3)
+    plan = np.array(episode["ticks"][standing]["label"])
+    assert np.linalg.norm(plan[-1]) > 1.0  # from a stand on its road, the expert sets off
+
+
+@pytest.mark.slow
+def test_recovery_samples_render_like_clean_ones_and_the_clean_splits_are_unchanged(tmp_path):
+    """The train split gains the recovery ticks after its clean samples; a driven sample is a full
+    sample whose label, command and status are the recorded ones; val, test and the clean train
+    samples are bit-identical to the commit before driven data existed (golden digests)."""
+    rec = recovery(tmp_path)
+    train = SyntheticTownDataset("train", image_size=SIZE, num_scenes={"train": 2}, recovery=rec)
+    data = load_round(RecoveryConfig(**rec).path())
+    ticks = [t for e in data["episodes"] for t in e["ticks"]]
+    assert train.num_clean == 80 and len(train) == 80 + len(ticks)
+    sample = train[80 + 5]
+    clean = train[45]
+    assert set(sample) == set(clean)
+    assert sample["images"].shape == clean["images"].shape
+    np.testing.assert_allclose(sample["gt_traj"].numpy(), ticks[5]["label"], atol=1e-6)
+    assert int(sample["command"]) == ticks[5]["command"]
+    np.testing.assert_allclose(sample["ego_status"].numpy(), ticks[5]["status"], atol=1e-6)
+    assert sample["meta"]["token"].startswith("driven-")
+    # golden digests of the commit before driven data (7b4c1ef): same images, labels and rasters
+    assert digest(clean) == "e1fc407df64aae7c"
+    val = SyntheticTownDataset("val", image_size=SIZE, num_scenes={"val": 2}, recovery=rec)
+    assert len(val) == 80
+    assert digest(val[0]) == "e16e074bb3f92782" and digest(val[77]) == "be3944dcaf635b31"
+
+
+@pytest.mark.slow
+def test_recovery_round_is_recorded_once_and_cached_samples_render_once(tmp_path):
+    rec = recovery(tmp_path, episodes=1)
+    path = recovery_round(RecoveryConfig(**rec))
+    stamp = path.stat().st_mtime_ns
+    assert recovery_round(RecoveryConfig(**rec)) == path and path.stat().st_mtime_ns == stamp
+    assert RecoveryConfig(**{**rec, "seed": 1}).path() != path  # another config, another file
+    cache = tmp_path / "cache"
+    first = SyntheticTownDataset(
+        "train", image_size=SIZE, num_scenes={"train": 1}, recovery=rec, cache_dir=str(cache)
+    )
+    a = first[40 + 3]
+    files = sorted(cache.rglob("driven-*.pt"))
+    assert len(files) == 1
+    second = SyntheticTownDataset(
+        "train", image_size=SIZE, num_scenes={"train": 1}, recovery=rec, cache_dir=str(cache)
+    )
+    b = second[40 + 3]
+    assert second.timings["render"] == 0.0 and torch.equal(a["images"], b["images"])
+
+
+def test_round_files_name_their_problems(tmp_path):
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        load_round(tmp_path / "missing.json")
+    bad = tmp_path / "bad.json"
+    bad.write_text("{")
+    with pytest.raises(ValueError, match="not valid JSON"):
+        load_round(bad)
+    old = save_round(tmp_path / "old.json", "recovery", [], {})
+    old.write_text(old.read_text().replace('"version": 1', '"version": 0'))
+    with pytest.raises(ValueError, match="has version 0"):
+        load_round(old)
+    torn = save_round(tmp_path / "torn.json", "aggregation", [{"seed": 1001}], {})
+    with pytest.raises(KeyError, match="episode 0 lacks"):
+        load_round(torn)
+    with pytest.raises(ValueError, match="kind must be one of"):
+        save_round(tmp_path / "x.json", "dagger", [], {})
+
+
+@pytest.mark.slow
+def test_parallel_rollouts_equal_serial_ones(tmp_path):
+    """Routes in worker processes: the same results and files as one process."""
+    routes = build_route_set(RouteSetConfig(town_seed=4004, count=2, length=60.0, min_turns=0))
+    serial, a = evaluate_agents([ExpertAgent()], routes, out_dir=tmp_path / "a", log=lambda m: None)
+    parallel, b = evaluate_agents(
+        [ExpertAgent()], routes, out_dir=tmp_path / "b", log=lambda m: None, workers=2
+    )
+    for x, y in zip(a["expert"], b["expert"]):
+        assert {k: v for k, v in x.to_dict().items() if k != "timing_s"} == {
+            k: v for k, v in y.to_dict().items() if k != "timing_s"
+        }
+    for r in routes:
+        ja = json.loads((tmp_path / "a" / "expert" / f"{r.name}.json").read_text())
+        jb = json.loads((tmp_path / "b" / "expert" / f"{r.name}.json").read_text())
+        assert {k: v for k, v in ja.items() if k != "timing_s"} == {
+            k: v for k, v in jb.items() if k != "timing_s"
+        }
+    assert serial["expert"]["ds"] == parallel["expert"]["ds"]
+    # recovery drives in two workers are the serial ones too
+    rec = RecoveryConfig(**recovery(tmp_path / "r1"))
+    two = RecoveryConfig(**{**recovery(tmp_path / "r2"), "workers": 2})
+    assert load_round(recovery_round(rec))["episodes"] == load_round(recovery_round(two))["episodes"]
+    assert [r.seed for r in recovery_routes(rec)] == [1001, 1001]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [9101, 9102, 9103])
+def test_the_expert_completes_routes_of_towns_no_set_uses(seed):
+    """The teacher of every driven sample completes every route without an infraction (three routes
+    per town seed, none of a route set's or split's seeds)."""
+    for spec in build_route_set(RouteSetConfig(town_seed=seed, count=3, length=150.0)):
+        result = run_route(ExpertAgent(), spec, ClosedLoopConfig())
+        assert result.end == "completed" and result.score["ds"] == 100.0, (spec.name, result.infractions)
+
+
+def test_route_specs_of_a_training_town_need_the_reserved_seeds_lifted():
+    with pytest.raises(ValueError, match="data split seed"):
+        RouteSetConfig(town_seed=1001)
+    assert RouteSetConfig(town_seed=1001, reserved_seeds=()).town_seed == 1001
+    assert isinstance(recovery_routes(RecoveryConfig(episodes=1, min_turns=0, length=60.0))[0], RouteSpec)
