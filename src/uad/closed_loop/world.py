@@ -47,7 +47,9 @@ PIECE_LENGTH = 4.5  # m: in closed loop, longer moving footprints enter the corr
 EXPERT_FORESIGHT = 3.0  # s of other vehicles' future footprints its rollouts see (the plan's horizon)
 RELEVANT_RANGE = 80.0  # m: objects further from every mover cannot enter a corridor test (50 m look-ahead)
 FAR_AWAY = 1e6  # m: where vehicles that have left the town are put for the corridor tests
-FUTURE_STEP = 1.0  # s between the future footprints of other vehicles in the expert's rollouts
+FUTURE_STEP = 0.5  # s between the future footprints of other vehicles the expert foresees
+FUTURE_MARGIN = 0.5  # m added each side of a foreseen footprint (the body turns between two copies)
+FUTURE_RANGE = 50.0  # m: the vehicles whose future the expert foresees
 
 
 class TownWorld:
@@ -154,9 +156,11 @@ class TownWorld:
 
     def step_as_expert(self) -> None:
         """Warm-up: the ego is the town's expert (its IDM mover on the route), as in the open-loop data;
-        in closed loop (`reactive`) it anticipates crossing pedestrians as the expert's plans do, so the
-        car is not handed over already too close to a pedestrian stepping into its lane."""
-        self._step(self.movers, self.walkers, None, None, EXPERT_ANTICIPATION if self.reactive else 0.0)
+        in closed loop (`reactive`) it anticipates crossing pedestrians and foresees other vehicles as
+        the expert's plans do, so the car is not handed over already too close to a pedestrian stepping
+        into its lane or inside a junction a car is entering."""
+        ahead = EXPERT_ANTICIPATION if self.reactive else 0.0
+        self._step(self.movers, self.walkers, None, None, ahead, EXPERT_FORESIGHT if self.reactive else 0.0)
         xy, yaw = self.movers.pose()
         self.set_ego((xy[-1, 0], xy[-1, 1], yaw[-1]), self.movers.v[-1])
         self.time += DT
@@ -222,17 +226,19 @@ class TownWorld:
         walkers.advance(DT, ego_pose, ego_speed, ego_s)
 
     def _with_futures(self, objects: Objects, movers: Movers, ego_pose, horizon: float) -> Objects:
-        """`objects` plus, for every moving vehicle not behind the ego, where it will be on its own path
-        at its current speed within `horizon` seconds: one footprint per FUTURE_STEP, stretched back
-        over the distance covered in that step, so the copies sweep the way without gaps (same mover,
-        so it never brakes for itself). The corridor test sees footprints now; a car that comes fast
-        from a side road into the junction the ego turns through, or a bus whose body sweeps across
-        the next lane in a tight turn, is then seen while the ego can still wait outside its way (in a
-        crossing conflict the ego yields)."""
+        """`objects` plus, for every moving vehicle near the ego and not behind it, where it will be on
+        its own path at its current speed within `horizon` seconds: one footprint per FUTURE_STEP,
+        stretched back over the distance covered in that step and widened by 2 FUTURE_MARGIN, so the
+        copies sweep its way without gaps. Only the ego's row sees them (`Objects.seen_by`): they are
+        the expert's foresight, not traffic. The corridor test sees footprints now; a car that comes
+        fast from a side road into the junction the ego turns through, or a bus whose body sweeps
+        across the next lane in a tight turn, is then seen while the ego can still wait outside its
+        way (in a crossing conflict the ego yields)."""
         v = len(self.v_ids)
-        heading = np.array([math.cos(ego_pose[2]), math.sin(ego_pose[2])])
-        along = (objects.xy[:v] - np.array(ego_pose[:2])) @ heading
-        rows = np.flatnonzero((movers.v[:-1] > 0.5) & (along > 0) & ~self.gone(movers))
+        rel = objects.xy[:v] - np.array(ego_pose[:2])
+        along = rel @ np.array([math.cos(ego_pose[2]), math.sin(ego_pose[2])])
+        near = (rel**2).sum(1) < FUTURE_RANGE**2
+        rows = np.flatnonzero((movers.v[:-1] > 0.5) & (along > 0) & near & ~self.gone(movers))
         if not len(rows):
             return objects
         steps = int(horizon / FUTURE_STEP + 1e-9)
@@ -244,15 +250,23 @@ class TownWorld:
             xy.append(p[rows] + back)
             yaw.append(h[rows])
         rep = np.tile(rows, steps)
+        j = len(objects.xy)
+        seen_by = (
+            np.full(j + len(rep), -1)
+            if objects.seen_by is None
+            else np.append(objects.seen_by, np.zeros(len(rep), int))
+        )
+        seen_by[j:] = len(movers.s) - 1  # the ego's row
         return Objects(
             xy=np.concatenate([objects.xy, *xy]),
             yaw=np.concatenate([objects.yaw, *yaw]),
             length=np.concatenate([objects.length, objects.length[rep] + np.tile(covered, steps)]),
-            width=np.concatenate([objects.width, objects.width[rep]]),
+            width=np.concatenate([objects.width, objects.width[rep] + 2 * FUTURE_MARGIN]),
             speed=np.concatenate([objects.speed, objects.speed[rep]]),
             group=np.concatenate([objects.group, objects.group[rep]]),
             mover=np.concatenate([objects.mover, objects.mover[rep]]),
             static=np.concatenate([objects.static, objects.static[rep]]),
+            seen_by=seen_by,
         )
 
     def expert_rollout(self, steps: int, every: int, anticipate: float = EXPERT_ANTICIPATION) -> np.ndarray:
@@ -280,7 +294,7 @@ def near_movers(objects: Objects, mover_xy: np.ndarray, radius: float = RELEVANT
     keep = np.flatnonzero(d2 < radius**2)
     if len(keep) == len(d2):
         return objects
-    return Objects(**{k: getattr(objects, k)[keep] for k in objects.__dataclass_fields__})
+    return Objects(**{k: None if v is None else v[keep] for k, v in vars(objects).items()})
 
 
 def split_long(objects: Objects, piece: float = PIECE_LENGTH) -> Objects:
@@ -296,13 +310,7 @@ def split_long(objects: Objects, piece: float = PIECE_LENGTH) -> Objects:
     part = objects.length[rows] / n
     offset = (k + 0.5) * part - 0.5 * objects.length[rows]  # piece centre along the axis
     yaw = objects.yaw[rows]
-    return Objects(
-        xy=objects.xy[rows] + offset[:, None] * np.stack([np.cos(yaw), np.sin(yaw)], 1),
-        yaw=yaw,
-        length=part,
-        width=objects.width[rows],
-        speed=objects.speed[rows],
-        group=objects.group[rows],
-        mover=objects.mover[rows],
-        static=objects.static[rows],
-    )
+    out = {name: None if value is None else value[rows] for name, value in vars(objects).items()}
+    out["xy"] = objects.xy[rows] + offset[:, None] * np.stack([np.cos(yaw), np.sin(yaw)], 1)
+    out["length"] = part
+    return Objects(**out)

@@ -25,7 +25,8 @@ REASONS = ("free", "vehicle", "pedestrian", "barrier", "stop", "curve", "caution
 @dataclass
 class Objects:
     """Every footprint of one time step: centre [J, 2], yaw, length, width, speed, class group,
-    the mover it belongs to (-1 for none) and whether it is static (parked, barrier)."""
+    the mover it belongs to (-1 for none) and whether it is static (parked, barrier); `seen_by`, when
+    given, the one mover that sees each footprint (-1: every mover)."""
 
     xy: np.ndarray
     yaw: np.ndarray
@@ -35,6 +36,7 @@ class Objects:
     group: np.ndarray  # 1 vehicle, 2 pedestrian, 3 barrier (REASONS indices)
     mover: np.ndarray
     static: np.ndarray
+    seen_by: np.ndarray | None = None
 
 
 @dataclass
@@ -91,6 +93,8 @@ def step_movers(movers: Movers, objects: Objects, dt: float) -> tuple[np.ndarray
     gap = along - half_lon - movers.front[:, None]
     own = objects.mover[None] == np.arange(n)[:, None]
     in_range = (along > 0) & (gap > -1.5) & (gap < LOOK_STEP * (LOOK_POINTS - 1)) & ~own
+    if objects.seen_by is not None:
+        in_range &= (objects.seen_by[None] < 0) | (objects.seen_by[None] == np.arange(n)[:, None])
     blocking = in_range & (clearance < BLOCK_MARGIN)
     # crossing conflicts: when two movers block each other, the lower index goes first
     mutual = np.zeros_like(blocking)
