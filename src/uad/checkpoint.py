@@ -54,7 +54,13 @@ def flatten(d: dict, prefix: str = "") -> dict:
 
 # keys that say where weights came from or how the model runs, not what it computes: a checkpoint
 # trained on another machine or with compile on still matches
-NON_ARCHITECTURE_KEYS = ("backbone.checkpoint", "backbone.weights_dir", "compile", "channels_last")
+NON_ARCHITECTURE_KEYS = (
+    "backbone.checkpoint",
+    "backbone.weights_dir",
+    "backbone.trunk_cache",
+    "compile",
+    "channels_last",
+)
 
 
 def config_differences(saved: dict, current: dict) -> list[str]:

@@ -181,6 +181,7 @@ class TownWorld:
         ego_speed,
         anticipate: float = 0.0,
         foresee: float = 0.0,
+        body_offset=None,
     ) -> None:
         """One IDM + walker step; ego_pose None = the ego row is an IDM mover (expert, rollouts).
         `anticipate` > 0 stretches every crossing pedestrian's footprint over where it walks in that
@@ -198,6 +199,9 @@ class TownWorld:
         else:
             centre[-1] += EGO_CENTER_AHEAD * np.array([math.cos(yaw[-1]), math.sin(yaw[-1])])
             ego_pose, ego_speed = (float(xy[-1, 0]), float(xy[-1, 1]), float(yaw[-1])), float(movers.v[-1])
+            if body_offset is not None:
+                centre[-1] += body_offset[:2]
+                yaw = np.append(yaw[:-1], yaw[-1] + body_offset[2])
         w_xy, w_yaw, w_speed = walkers.state()
         length = self._length
         if anticipate > 0 and walkers.n:
@@ -228,8 +232,7 @@ class TownWorld:
     def _with_futures(self, objects: Objects, movers: Movers, ego_pose, horizon: float) -> Objects:
         """`objects` plus, for every moving vehicle near the ego and not behind it, where it will be on
         its own path at its current speed within `horizon` seconds: one footprint per FUTURE_STEP,
-        stretched back over the distance covered in that step and widened by 2 FUTURE_MARGIN, so the
-        copies sweep its way without gaps. Only the ego's row sees them (`Objects.seen_by`): they are
+        widened by 2 FUTURE_MARGIN (the body turns between two copies). Only the ego's row sees them (`Objects.seen_by`): they are
         the expert's foresight, not traffic. The corridor test sees footprints now; a car that comes
         fast from a side road into the junction the ego turns through, or a bus whose body sweeps
         across the next lane in a tight turn, is then seen while the ego can still wait outside its
@@ -242,12 +245,10 @@ class TownWorld:
         if not len(rows):
             return objects
         steps = int(horizon / FUTURE_STEP + 1e-9)
-        covered = movers.v[rows] * FUTURE_STEP  # (R,) m per step
         xy, yaw = [], []
         for t in np.arange(1, steps + 1) * FUTURE_STEP:
             p, h = movers.pose(movers.s + movers.v * t)
-            back = -0.5 * covered[:, None] * np.stack([np.cos(h[rows]), np.sin(h[rows])], 1)
-            xy.append(p[rows] + back)
+            xy.append(p[rows])
             yaw.append(h[rows])
         rep = np.tile(rows, steps)
         j = len(objects.xy)
@@ -260,7 +261,7 @@ class TownWorld:
         return Objects(
             xy=np.concatenate([objects.xy, *xy]),
             yaw=np.concatenate([objects.yaw, *yaw]),
-            length=np.concatenate([objects.length, objects.length[rep] + np.tile(covered, steps)]),
+            length=np.concatenate([objects.length, objects.length[rep]]),
             width=np.concatenate([objects.width, objects.width[rep] + 2 * FUTURE_MARGIN]),
             speed=np.concatenate([objects.speed, objects.speed[rep]]),
             group=np.concatenate([objects.group, objects.group[rep]]),
@@ -278,9 +279,15 @@ class TownWorld:
         movers = replace(m, s=m.s.copy(), v=m.v.copy(), stop_s=m.stop_s.copy(), stop_time=m.stop_time.copy())
         walkers = self.walkers.copy()
         movers.s[-1], movers.v[-1] = self.tracker.s, self.ego_speed
+        # the rollout's ego body stands where the car stands, not on its path: what the other movers
+        # see of it must be the real car, or a car waiting for the real one waits for ever
+        xy, yaw = movers.pose()
+        actual = self.ego_box()
+        path_centre = xy[-1] + EGO_CENTER_AHEAD * np.array([math.cos(yaw[-1]), math.sin(yaw[-1])])
+        offset = (*(actual[:2] - path_centre), math.remainder(actual[4] - yaw[-1], 2 * math.pi))
         out = []
         for i in range(1, steps + 1):
-            self._step(movers, walkers, None, None, anticipate, EXPERT_FORESIGHT)
+            self._step(movers, walkers, None, None, anticipate, EXPERT_FORESIGHT, np.array(offset))
             if i % every == 0:
                 out.append(movers.pose()[0][-1].copy())
         return np.array(out)

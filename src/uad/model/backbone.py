@@ -35,6 +35,7 @@ from uad.model.pretrained_weights import (
     packaged_state_dict,
     timm_arch,
 )
+from uad.model.trunk_cache import TrunkCache
 
 log = logging.getLogger(__name__)
 _PREFIXES = ("module.", "model.", "img_backbone.", "backbone.")
@@ -72,6 +73,7 @@ class Backbone(nn.Module):
         self.lateral = nn.ModuleList(nn.Conv2d(c, channels, 1) for c in in_channels)
         self.output = nn.ModuleList(nn.Conv2d(channels, channels, 3, padding=1) for _ in in_channels)
         self._freeze_stages()
+        self.trunk_cache = TrunkCache(cfg.trunk_cache) if cfg.trunk_cache else None
 
     def load_weights(self, path: Path) -> None:
         if not path.is_file():
@@ -150,7 +152,7 @@ class Backbone(nn.Module):
     def forward(self, images: torch.Tensor) -> list[torch.Tensor]:
         if self.input_scale is not None:  # ImageNet normalisation -> the one the weights were trained with
             images = images * self.input_scale + self.input_shift
-        feats = self.body(images)
+        feats = self.body(images) if self.trunk_cache is None else self.trunk_cache(self.body, images)
         lat = [conv(f) for conv, f in zip(self.lateral, feats)]
         for i in range(len(lat) - 1, 0, -1):  # top-down pathway
             lat[i - 1] = lat[i - 1] + F.interpolate(lat[i], size=lat[i - 1].shape[-2:], mode="nearest")

@@ -43,6 +43,8 @@ class UADAgent(Agent):
             raise KeyError(
                 f"checkpoint {ckpt_path} has no hyper_parameters.model (not a uad checkpoint?)"
             ) from err
+        # a driven route never shows an image twice: no trunk cache (uad.model.trunk_cache) while driving
+        model_cfg = {**model_cfg, "backbone": {**model_cfg.get("backbone", {}), "trunk_cache": 0}}
         self.model = UAD.from_dict(model_cfg).eval()
         state = {k[len("model.") :]: v for k, v in checkpoint["state_dict"].items() if k.startswith("model.")}
         if not state:

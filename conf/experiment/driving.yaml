@@ -1,0 +1,26 @@
+# @package _global_
+# python train.py experiment=driving      (the closed-loop driving recipe; docs/closed_loop.md)
+# The full method of experiment=synthetic (all five losses, the direction-aware views, the diamond
+# inputs) trained on the clean train split plus recovery drives: the expert driven through the
+# controller with disturbances, each tick labelled with its plan from the actual state. The ImageNet
+# trunk is frozen and its features cached (the FPN neck and everything after it train), rendered
+# samples are cached on disk, so later epochs cost the model's step alone.
+defaults:
+  - synthetic
+
+tags: [synthetic, cpu, driving]
+data:
+  dataset:
+    cache_dir: ${paths.log_dir}/cache/synthetic
+    scene_cache: 256
+    recovery:
+      episodes: 48
+      length: 150.0
+      dir: ${paths.log_dir}/driven
+model:
+  backbone:
+    frozen_stages: 2
+    trunk_cache: 60000    # at most about 2.4 GB; the driving data hold about 30,000 distinct images
+trainer:
+  max_steps: 2400
+  max_time: "00:01:00:00"
