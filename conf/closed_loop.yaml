@@ -26,6 +26,7 @@ animation:
 baselines_fit:            # planning inputs the non-visual baselines are fitted on (simulation only)
   split: train
   num_scenes: null        # null = the dataset default (48 train scenes)
+  run: null               # null | checkpoint (the data the checkpoint's run trained on: recovery drives and rounds too) | a run dir
 route_sets:               # uad.closed_loop.routes.RouteSetConfig; seeds 1001/2002/3003 (the data splits) are refused
   default:                # 10 routes of 250 m, each with a turn; about 2 min for UAD at experiment=synthetic size on 2 cores
     town_seed: 4004

@@ -9,6 +9,10 @@ loop (docs/closed_loop.md): the share of samples whose expert future departs by 
 4 m) from the constant-turn-rate-and-acceleration extrapolation of its current speed, acceleration and
 yaw rate (`uad.closed_loop.situations`: what a planner reading only ego state cannot foresee), and how
 often the closed-loop route command (next manoeuvre within 10 m) agrees with the UniAD command.
+
+`--recovery N` (train split) adds N recovery drives (`data.dataset.recovery`, recorded once into
+`--driven-dir`) and `--driven <round files>` aggregation rounds, and prints how far the samples of each
+source lie from the lane centre, their heading error and how many stand still with a plan that sets off.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ from uad.classes import CLASSES
 from uad.closed_loop.command import scene_future_commands, scene_route_commands
 from uad.closed_loop.situations import DEPARTURE, departure
 from uad.data.synthetic import SyntheticTownDataset
+from uad.data.synthetic.driven import lane_offsets
 from uad.geometry import COMMAND_NAMES
 
 
@@ -95,6 +100,63 @@ def to_markdown(stats: dict, split: str) -> str:
     return "\n".join(lines)
 
 
+def offset_statistics(dataset: SyntheticTownDataset) -> dict:
+    """Per source (clean, recovery, aggregation): samples, |lateral offset| from the lane centre and
+    |heading error| (mean, 90th percentile, max), standing still (< 0.5 m/s) and standing with a
+    plan that moves more than 1 m in 3 s (the expert setting off)."""
+    rows = {}
+
+    def add(source, lateral, heading, speed, reach):
+        row = rows.setdefault(source, {"lateral": [], "heading": [], "speed": [], "reach": []})
+        for key, values in zip(("lateral", "heading", "speed", "reach"), (lateral, heading, speed, reach)):
+            row[key].extend(np.abs(np.asarray(values, dtype=np.float64)).tolist())
+
+    for index in range(dataset.num_scenes):
+        scene = dataset.scene(index)
+        frames = np.arange(scene.num_keyframes)
+        reach = [
+            np.linalg.norm(
+                scene.ego_xy[scene.keyframe_steps[min(k + 6, len(frames) - 1)]]
+                - scene.ego_xy[scene.keyframe_steps[k]]
+            )
+            for k in frames
+        ]
+        add("clean", *lane_offsets(scene, frames), scene.ego_status["speed"][scene.keyframe_steps], reach)
+    for r, data in enumerate(dataset.rounds):
+        for e in range(len(data["episodes"])):
+            scene = dataset.scene(("driven", r, e))
+            frames = scene.sample_keyframes
+            reach = np.linalg.norm(scene.plans[frames, -1], axis=1)
+            add(data["kind"], *lane_offsets(scene, frames), scene.statuses[frames, -1], reach)
+    out = {}
+    for source, row in rows.items():
+        lateral, heading = np.array(row["lateral"]), np.degrees(np.array(row["heading"]))
+        standing = np.array(row["speed"]) < 0.5
+        out[source] = {
+            "samples": len(lateral),
+            "lateral": (lateral.mean(), np.percentile(lateral, 90), lateral.max()),
+            "heading": (heading.mean(), np.percentile(heading, 90), heading.max()),
+            "standing": float(standing.mean()),
+            "sets_off": float((standing & (np.array(row["reach"]) > 1.0)).mean()),
+        }
+    return out
+
+
+def offsets_markdown(stats: dict) -> str:
+    lines = [
+        "| source | samples | off the lane centre, mean / p90 / max (m) | heading error, mean / p90 / max (deg) "
+        "| standing (< 0.5 m/s) | standing, plan sets off (> 1 m in 3 s) |",
+        "|---|---:|---|---|---:|---:|",
+    ]
+    for source, s in stats.items():
+        lat, head = s["lateral"], s["heading"]
+        lines.append(
+            f"| {source} | {s['samples']} | {lat[0]:.2f} / {lat[1]:.2f} / {lat[2]:.2f} | {head[0]:.1f} / "
+            f"{head[1]:.1f} / {head[2]:.1f} | {100 * s['standing']:.1f} % | {100 * s['sets_off']:.1f} % |"
+        )
+    return "\n".join(lines)
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--split", default="val")
@@ -102,6 +164,9 @@ def main(argv=None) -> None:
         "--scenes", type=int, default=None, help="scenes of the split (default: the config's 8/48)"
     )
     parser.add_argument("--seed", type=int, default=None, help="override the split's seed")
+    parser.add_argument("--recovery", type=int, default=0, help="recovery drives added to the train split")
+    parser.add_argument("--driven-dir", default="logs/driven", help="where recovery rounds are kept")
+    parser.add_argument("--driven", nargs="*", default=[], help="drive round files added to the train split")
     args = parser.parse_args(argv)
     kwargs = {}
     if args.scenes is not None:
@@ -112,7 +177,14 @@ def main(argv=None) -> None:
         kwargs["seeds"] = {args.split: {"train": 1001, "val": 2002, "test": 3003}.get(args.split, 0)}
     if "seeds" in kwargs and "num_scenes" not in kwargs:
         kwargs["num_scenes"] = {args.split: {"train": 48}.get(args.split, 8)}
+    if args.recovery:
+        kwargs["recovery"] = {"episodes": args.recovery, "dir": args.driven_dir}
+    if args.driven:
+        kwargs["driven"] = args.driven
     dataset = SyntheticTownDataset(split=args.split, **kwargs)
+    if dataset.rounds:  # the split statistics below read the clean samples only
+        print(offsets_markdown(offset_statistics(dataset)) + "\n")
+        dataset.driven_index = []
     print(to_markdown(split_statistics(dataset), args.split))
 
 

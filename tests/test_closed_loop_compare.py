@@ -63,3 +63,21 @@ def test_errors_name_the_run_the_metric_and_the_seed_count(recipes, tmp_path):
         ValueError, match=r"one run per training seed in each recipe, in the same seed order \(got 2 and 1\)"
     ):
         compare_recipes(a, b[:1])
+
+
+def test_a_run_record_reads_like_the_route_jsons(recipes, tmp_path):
+    """A summary's `per_route` (a run's summary.json, or a committed record of it) gives the values
+    the route JSONs give, so a comparison can be rerun from records alone."""
+    a, _ = recipes
+    names, values = route_values(a[0])
+    record = tmp_path / "record.json"
+    per_route = {n: {"ds": float(v), "end": "completed"} for n, v in zip(names, values)}
+    record.write_text(json.dumps({"uad": {"ds": float(values.mean()), "per_route": per_route}}))
+    names2, values2 = route_values(record)
+    assert list(names2) == list(names) and list(values2) == list(values)
+    run = tmp_path / "summary_only" / "closed_loop"
+    run.mkdir(parents=True)
+    (run / "summary.json").write_text(record.read_text())
+    assert list(route_values(run.parent)[1]) == list(values)
+    with pytest.raises(KeyError, match="no per_route of agent 'expert'"):
+        route_values(record, agent="expert")

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import torch
 
+from train_helpers import REPO
 from uad.closed_loop import ClosedLoopConfig, run_route
 from uad.closed_loop.agents import ExpertAgent
 from uad.closed_loop.disturbance import DisturbanceConfig, Disturber
@@ -232,3 +233,136 @@ def test_route_specs_of_a_training_town_need_the_reserved_seeds_lifted():
         RouteSetConfig(town_seed=1001)
     assert RouteSetConfig(town_seed=1001, reserved_seeds=()).town_seed == 1001
     assert isinstance(recovery_routes(RecoveryConfig(episodes=1, min_turns=0, length=60.0))[0], RouteSpec)
+
+
+@pytest.mark.slow
+def test_data_stats_shows_how_far_recovery_samples_lie_from_the_lane(tmp_path, capsys):
+    import runpy
+
+    stats = runpy.run_path(str(REPO / "scripts" / "data_stats.py"))
+    stats["main"](["--split", "train", "--scenes", "1", "--recovery", "1", "--driven-dir", str(tmp_path)])
+    out = capsys.readouterr().out
+    rows = {
+        line.split("|")[1].strip(): line
+        for line in out.splitlines()
+        if line.startswith("| clean") or line.startswith("| recovery")
+    }
+    assert set(rows) == {"clean", "recovery"}
+    assert "| 0.00 / 0.00 / 0.00 |" in rows["clean"]  # the clean expert is on its lane centre
+    lateral_max = float(rows["recovery"].split("|")[3].split("/")[2])
+    assert lateral_max > 0.3
+    assert "## synthetic town, split `train` (40 samples)" in out
+
+
+@pytest.mark.slow
+def test_aggregation_loop_runs_at_toy_size_through_its_command(tmp_path):
+    """`python scripts/aggregate.py`: round 0 fits the toy recipe, round 1 drives it on a training
+    route with the expert as teacher, writes the round file, fine-tunes from the weights with that
+    round in the data, and each round is driven on the (shortened) val routes."""
+    from train_helpers import TINY, run_script
+
+    toy = [
+        *TINY,
+        "data.batch_size=1",
+        "logger=csv",
+        "baseline=[mean_trajectory]",
+        "callbacks.visualization=null",
+    ]
+    quoted = "[" + ",".join(f'"{o}"' for o in toy) + "]"
+    short = ["route_sets.val.count=1", "route_sets.val.length=60", "sim.score.timeout_per_metre=0.1"]
+    out = tmp_path / "agg"
+    proc = run_script(
+        [
+            "scripts/aggregate.py",
+            "experiment=synthetic",
+            f"train_overrides={quoted}",
+            "aggregation.rounds=1",
+            "aggregation.mix=[0.5]",
+            "aggregation.routes_per_round=1",
+            "aggregation.route_length=60",
+            "aggregation.finetune_steps=1",
+            "aggregation.workers=1",
+            "closed_loop_overrides=[" + ",".join(short) + "]",
+            f"hydra.run.dir={out}",
+            f"paths.log_dir={tmp_path / 'logs'}",
+        ],
+        REPO,
+        timeout=1200,
+    )
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
+    table = (out / "aggregation.md").read_text()
+    assert table.count("\n") == 4  # header, rule, round 0, round 1
+    result = json.loads((out / "aggregation.json").read_text())
+    assert [r["round"] for r in result["rounds"]] == [0, 1]
+    round_1 = load_round(out / "rounds" / "round_1.json")
+    assert round_1["kind"] == "aggregation" and round_1["provenance"]["mix"] == 0.5
+    assert result["rounds"][1]["samples_added"] == len(round_1["episodes"][0]["ticks"]) > 0
+    assert round_1["episodes"][0]["seed"] == 1001  # a training town
+    resolved = (out / "round_1" / "train" / "config_resolved.yaml").read_text()
+    assert "round_1.json" in resolved and "init_from" in resolved
+    assert (out / "round_1" / "closed_loop" / "summary.json").is_file()
+
+
+@pytest.mark.slow
+def test_driving_experiment_trains_on_recovery_drives(tmp_path):
+    """`python train.py experiment=driving` at toy size: the recovery drives are recorded, rendered
+    into the train split beside the clean samples, the frozen trunk's features are cached, and the run
+    trains and evaluates."""
+    from train_helpers import TINY, run_script
+
+    toy = [o for o in TINY if not o.startswith("model.backbone")] + [
+        "model.backbone.name=mobilenetv3_small_050",
+        "model.backbone.pretrained=none",
+        "data.dataset.recovery.episodes=1",
+        "data.dataset.recovery.length=60",
+        "data.dataset.recovery.min_turns=0",
+        "data.dataset.recovery.workers=1",
+        "trainer.limit_train_batches=null",
+        "trainer.max_steps=3",
+        "data.batch_size=16",
+        "logger=csv",
+        "baseline=[mean_trajectory]",
+        "callbacks.visualization=null",
+    ]
+    proc = run_script(
+        [
+            "train.py",
+            "experiment=driving",
+            *toy,
+            f"paths.log_dir={tmp_path}",
+            f"hydra.run.dir={tmp_path / 'run'}",
+        ],
+        REPO,
+    )
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
+    (round_file,) = (tmp_path / "driven").glob("recovery-*.json")
+    ticks = sum(len(e["ticks"]) for e in load_round(round_file)["episodes"])
+    assert "recording 1 recovery drives on town seed 1001" in proc.stdout + proc.stderr
+    assert len(list((tmp_path / "cache" / "synthetic").rglob("driven-*.pt"))) >= 1
+    assert "NoAvg" in proc.stdout and ticks > 0
+
+
+@pytest.mark.slow
+def test_baselines_fit_on_the_training_data_of_a_run(tmp_path):
+    """`baselines_fit.run`: the same-input baselines see exactly the samples the run trained on."""
+    from omegaconf import OmegaConf
+
+    from uad.closed_loop.agents import fit_inputs
+
+    rec = recovery(tmp_path, episodes=1)
+    run = tmp_path / "run"
+    run.mkdir()
+    data = {
+        "num_scenes": {"train": 1, "val": 1, "test": 1},
+        "recovery": rec,
+        "driven": [],
+        "image_size": [64, 112],
+    }
+    OmegaConf.save({"data": {"dataset": data}}, run / "config_resolved.yaml")
+    clean = fit_inputs("train", 1)
+    same = fit_inputs("train", run_dir=run)
+    ticks = sum(len(e["ticks"]) for e in load_round(RecoveryConfig(**rec).path())["episodes"])
+    assert len(same["gt_traj"]) == len(clean["gt_traj"]) + ticks
+    assert torch.equal(same["gt_traj"][: len(clean["gt_traj"])], clean["gt_traj"])
+    with pytest.raises(FileNotFoundError, match="config_resolved.yaml does not exist"):
+        fit_inputs("train", run_dir=tmp_path / "nowhere")

@@ -13,6 +13,7 @@ data:
   dataset:
     cache_dir: ${paths.log_dir}/cache/synthetic
     scene_cache: 256
+    raster_splits: [val, test] # no training step reads occupancy or the road boundary
     recovery:
       episodes: 48
       length: 150.0

@@ -14,7 +14,7 @@ from pathlib import Path
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from uad.checkpoint import resolve_ckpt_path
+from uad.checkpoint import resolve_ckpt_path, run_dir_of
 from uad.closed_loop.agents import agent_names, build_agents, fit_inputs
 from uad.closed_loop.evaluate import evaluate_agents
 from uad.closed_loop.report import benchmark_line, write_summary
@@ -40,9 +40,18 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
     )
     fit = cfg.baselines_fit
 
+    run = fit.get("run")
+    if run == "checkpoint":
+        if ckpt is None:
+            raise ValueError(
+                "closed loop: baselines_fit.run=checkpoint needs ckpt_path=<run dir or checkpoint>"
+            )
+        run = run_dir_of(ckpt)
+
     def fitted():
-        log(f"fitting the non-visual baselines on the {fit.split} split's planning inputs ...")
-        return fit_inputs(fit.split, fit.get("num_scenes"))
+        where = f"the training data of {run}" if run else f"the {fit.split} split's planning inputs"
+        log(f"fitting the non-visual baselines on {where} ...")
+        return fit_inputs(fit.split, fit.get("num_scenes"), run)
 
     agents = build_agents(names, ckpt, int(cfg.seed), fitted, int(cfg.queue_length))
     routes = route_set(cfg)

@@ -23,12 +23,18 @@ def route_values(
     run_dir: str | Path, metric: str = "ds", agent: str = "uad"
 ) -> tuple[np.ndarray, np.ndarray]:
     """Route names [R] and their `metric` [R] of one `scripts/closed_loop.py` run, from its route JSONs
-    (`<run_dir>/closed_loop/<agent>/<route>.json`; `run_dir` may also be the `closed_loop` folder)."""
+    (`<run_dir>/closed_loop/<agent>/<route>.json`; `run_dir` may also be the `closed_loop` folder), or
+    from a summary JSON's `per_route` (a run's `summary.json` or a committed run record)."""
     if metric not in METRICS:
         raise ValueError(f"closed-loop compare: metric={metric!r} must be one of {METRICS}")
     run_dir = Path(run_dir)
+    if run_dir.is_file():
+        return _summary_values(run_dir, metric, agent)
     folder = next((d for d in (run_dir / "closed_loop" / agent, run_dir / agent) if d.is_dir()), None)
     files = sorted(folder.glob("*.json")) if folder else []
+    summary = run_dir / "closed_loop" / "summary.json"
+    if not files and summary.is_file():
+        return _summary_values(summary, metric, agent)
     if not files:
         raise FileNotFoundError(
             f"closed-loop compare: no route JSON of agent {agent!r} under {run_dir} "
@@ -42,6 +48,15 @@ def route_values(
         routes.append(route["route"])
         values.append(float(route[metric]))
     return np.array(routes), np.array(values)
+
+
+def _summary_values(path: Path, metric: str, agent: str) -> tuple[np.ndarray, np.ndarray]:
+    data = json.loads(path.read_text())
+    per_route = data.get(agent, {}).get("per_route")
+    if not per_route:
+        raise KeyError(f"closed-loop compare: {path} has no per_route of agent {agent!r}")
+    names = sorted(per_route)
+    return np.array(names), np.array([float(per_route[n][metric]) for n in names])
 
 
 def recipe_routes(

@@ -134,6 +134,10 @@ def summarize(results: list[RouteResult]) -> dict:
         "wall_s": wall,
         "ticks": int(sum(r.timing.get("ticks", 0) for r in results)),
         "departure_share": _finite_mean([r.departure_share for r in results]),
+        # per route, what a paired comparison of two runs reads (closed_loop.compare), without the ticks
+        "per_route": {
+            r.route: {**{k: round(v, 4) for k, v in r.score.items()}, "end": r.end} for r in results
+        },
         "timing_s": {
             k: sum(r.timing.get(k, 0.0) for r in results)
             for k in ("render", "model", "simulation", "animation", "total")

@@ -8,6 +8,10 @@ given, UAD.
 
 from __future__ import annotations
 
+from pathlib import Path
+
+from omegaconf import OmegaConf
+
 from uad.closed_loop.agents.base import Agent
 from uad.closed_loop.agents.baseline import BaselineAgent
 from uad.closed_loop.agents.expert import ExpertAgent
@@ -30,11 +34,25 @@ def agent_names(value, has_checkpoint: bool) -> list[str]:
     return names
 
 
-def fit_inputs(split: str = "train", num_scenes: int | None = None) -> dict:
-    """Whole-split planning inputs of the synthetic town (simulation only, no pixels)."""
+# the parts of a run's data.dataset that decide its planning inputs (no pixels are rendered)
+RUN_DATA_KEYS = ("num_scenes", "seeds", "queue_length", "box_range", "rig", "recovery", "driven")
+
+
+def fit_inputs(split: str = "train", num_scenes: int | None = None, run_dir=None) -> dict:
+    """Whole-split planning inputs of the synthetic town (simulation only, no pixels). With `run_dir`
+    (a training run's directory) the data of that run's split instead, recovery drives and driven
+    rounds included: the same samples the run's model was fitted on."""
     from uad.data.synthetic import SyntheticTownDataset
 
     kwargs = {"num_scenes": {split: int(num_scenes)}} if num_scenes else {}
+    if run_dir is not None:
+        config = Path(run_dir) / "config_resolved.yaml"
+        if not config.is_file():
+            raise FileNotFoundError(
+                f"baselines_fit.run: {config} does not exist (a training run's directory?)"
+            )
+        data = OmegaConf.to_container(OmegaConf.load(config).data.dataset, resolve=True)
+        kwargs = {k: data[k] for k in RUN_DATA_KEYS if data.get(k) is not None}
     return SyntheticTownDataset(split=split, **kwargs).planning_inputs()
 
 

@@ -45,7 +45,8 @@ class SampleCache:
                 f"synthetic sample cache: cannot read {path} ({err}); delete it to rebuild"
             ) from err
         for key in PACKED:
-            data[key] = _unpack(data[key])
+            if key in data:
+                data[key] = _unpack(data[key])
         return data
 
     def save(self, token: str, sample: dict) -> None:
@@ -53,7 +54,8 @@ class SampleCache:
         path.parent.mkdir(parents=True, exist_ok=True)
         data = dict(sample)
         for key in PACKED:
-            data[key] = _pack(sample[key])
+            if key in sample:
+                data[key] = _pack(sample[key])
         tmp = path.with_suffix(f".tmp{os.getpid()}")
         torch.save(data, tmp)
         os.replace(tmp, path)

@@ -90,6 +90,7 @@ class SyntheticTownDataset(Dataset):
         rig="nuscenes",
         recovery: Mapping | None = None,
         driven: list | None = None,
+        raster_splits=("train", "val", "test"),
     ):
         num_scenes = dict(DEFAULT_SCENES if num_scenes is None else num_scenes)
         seeds = dict(DEFAULT_SEEDS if seeds is None else seeds)
@@ -129,7 +130,11 @@ class SyntheticTownDataset(Dataset):
         )
         self.rig = CameraRig(self.image_size, rig=rig)
         self.lidar2img = torch.from_numpy(self.rig.lidar2img()).float()
+        # evaluation rasters (occupancy, road boundary): a third of a sample's cost, read by no training step
+        self.rasters = split in tuple(raster_splits)
         tag = f"{split}-{self.seed}-{self.image_size[0]}x{self.image_size[1]}-q{self.queue_length}-{occupancy_classes}-r{box_range:g}"
+        if not self.rasters:
+            tag += "-norasters"
         if self.rig.rig != load_rig("nuscenes"):  # the default rig keeps the cache tags of earlier runs
             tag += f"-rig-{self.rig.rig.name}-{hashlib.sha1(repr(self.rig.rig).encode()).hexdigest()[:8]}"
         self.cache = SampleCache(cache_dir, tag) if cache_dir else None
@@ -297,7 +302,7 @@ class SyntheticTownDataset(Dataset):
     def _build(self, index: int) -> dict:
         self.scene(self.locate(index)[0])  # simulate first, so that its time is not counted as targets
         t0 = time.perf_counter()
-        sample, scene, frames, keep = self._annotate(index, rasters=True)
+        sample, scene, frames, keep = self._annotate(index, rasters=self.rasters)
         t1 = time.perf_counter()
         rendered, rows = self.render(scene, frames)
         t2 = time.perf_counter()

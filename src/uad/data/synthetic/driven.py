@@ -157,3 +157,16 @@ def sample_index(rounds: list[dict]) -> list[tuple[int, int, int]]:
         for e, ep in enumerate(data["episodes"])
         for t in range(len(ep["ticks"]))
     ]
+
+
+def lane_offsets(scene: Scene, keyframes) -> tuple[np.ndarray, np.ndarray]:
+    """Lateral offset (m, > 0 left) of the ego from its route's lane centre and heading error (rad)
+    at the given keyframes of a scene, clean or driven (a clean scene's ego is on it: both 0)."""
+    path = scene.route.path
+    keyframes = np.asarray(keyframes, dtype=np.int64)
+    xy = scene.ego_xy[scene.keyframe_steps[keyframes]]
+    yaw = scene.ego_yaw[scene.keyframe_steps[keyframes]]
+    i = np.argmin(((xy[:, None] - path.points[None]) ** 2).sum(-1), axis=1)  # (K,) nearest path point
+    rel, h = xy - path.points[i], path.heading[i]
+    lateral = -rel[:, 0] * np.sin(h) + rel[:, 1] * np.cos(h)
+    return lateral, np.remainder(yaw - h + np.pi, 2 * np.pi) - np.pi
