@@ -13,7 +13,9 @@ task_name: aggregate
 experiment: driving         # the training recipe of every fit (conf/experiment/)
 run_name: ${experiment}
 train_overrides: []         # more train.py overrides of every fit
-finetune_overrides: []      # added to the rounds' fine-tuning fits (e.g. optimizer.lr=5e-4)
+finetune_overrides:         # added to the rounds' fine-tuning fits
+  - optimizer.lr=1.0e-3
+  - scheduler.warmup_steps=20
 init_ckpt: null             # skip round 0's fit: start from this checkpoint or run dir
 val_routes: val             # a route set of conf/closed_loop.yaml, driven after every round
 closed_loop_overrides: []   # dotlist overrides of conf/closed_loop.yaml for the val drives (e.g. sim.*)
@@ -26,5 +28,6 @@ aggregation:                # uad.closed_loop.aggregation.AggregationConfig
   index_stride: 1000
   mix: [0.5, 0.25]          # per round: share of ticks the expert drives (DAgger's beta)
   finetune_steps: 600       # optimiser steps per round, from the previous round's weights
+  round_share: 0.3          # share of the fine-tuning draws from the rounds (null: uniform over all samples)
   takeover_distance: 2.0    # m from the route beyond which the expert drives
   workers: 2                # routes driven in parallel processes (the same drives as 1)

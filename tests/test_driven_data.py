@@ -366,3 +366,29 @@ def test_baselines_fit_on_the_training_data_of_a_run(tmp_path):
     assert torch.equal(same["gt_traj"][: len(clean["gt_traj"])], clean["gt_traj"])
     with pytest.raises(FileNotFoundError, match="config_resolved.yaml does not exist"):
         fit_inputs("train", run_dir=tmp_path / "nowhere")
+
+
+def test_driven_share_draws_the_rounds_that_often():
+    """`data.driven_share`: the aggregation rounds get that share of the train draws, the rest is spread
+    evenly over the other samples; the draws are a function of (seed, epoch)."""
+    from uad.data.datamodule import EpochSeededSampler, UADDataModule
+
+    class Kinds:
+        def __len__(self):
+            return 100
+
+        def sample_kinds(self):
+            return np.array(["clean"] * 60 + ["recovery"] * 30 + ["aggregation"] * 10)
+
+    weights = UADDataModule(dataset=lambda **k: Kinds(), driven_share=0.5).train_weights(Kinds())
+    assert float(weights[90:].sum()) == pytest.approx(0.5) and float(weights[0]) == pytest.approx(0.5 / 90)
+    sampler = EpochSeededSampler(100, 3, weights)
+    draws = list(sampler)
+    assert len(draws) == 100 and draws == list(EpochSeededSampler(100, 3, weights))
+    sampler.set_epoch(1)
+    assert list(sampler) != draws
+    many = torch.multinomial(weights, 20_000, True, generator=torch.Generator().manual_seed(0))
+    assert float((many >= 90).double().mean()) == pytest.approx(0.5, abs=0.02)
+    assert UADDataModule(dataset=lambda **k: Kinds()).train_weights(Kinds()) is None
+    with pytest.raises(ValueError, match="driven_share must be in"):
+        UADDataModule(dataset=lambda **k: Kinds(), driven_share=1.5)

@@ -30,3 +30,4 @@ num_workers: 2              # DataLoader workers (each simulates and renders on 
 pin_memory: false           # true when training on a GPU
 persistent_workers: true    # keep workers (and their scene caches) across epochs
 seed: ${seed}                # shuffling order of the train split, a function of (seed, epoch)
+driven_share: null          # null = uniform draws; a share in (0, 1) of the train draws from its aggregation rounds

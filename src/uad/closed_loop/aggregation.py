@@ -6,7 +6,8 @@ round r >= 1 then drives the latest checkpoint closed loop on routes of a *train
 labelling every tick from the ego's actual state and, in a share `mix[r]` of the ticks, driving
 (DAgger's beta); the drives become one round file (`rounds/round_<r>.json`, a key per tick, no pixels,
 with the checkpoint and routes as provenance). The recipe is then fine-tuned from the latest weights
-(`init_from`) for `finetune_steps` on the clean data, its recovery data and every round so far, and
+(`init_from`) for `finetune_steps` on the clean data, its recovery data and every round so far (the
+rounds drawn `round_share` of the time, `data.driven_share`), and
 driven on the validation route set (`val_routes`, a town seed of its own): `aggregation.md` is the
 per-round table. Every fit is a `train.py` run in its own directory (`round_<r>/train`), with its
 config and the rounds it read in `config_resolved.yaml`.
@@ -40,6 +41,7 @@ class AggregationConfig:
     index_stride: int = 1000
     mix: list = field(default_factory=lambda: [0.5, 0.25])  # per round: share of ticks the expert drives
     finetune_steps: int = 600  # optimiser steps per round, from the previous round's weights
+    round_share: float | None = 0.3  # share of the fine-tuning draws from the rounds (null: uniform)
     takeover_distance: float = 2.0  # m from the route beyond which the expert drives (a safety driver)
     workers: int = 2  # routes driven in parallel processes
 
@@ -131,6 +133,7 @@ def run_aggregation(
             f"init_from={ckpt}",
             f"trainer.max_steps={config.finetune_steps}",
             "data.dataset.driven=[" + ",".join(rounds) + "]",
+            f"data.driven_share={'null' if config.round_share is None else config.round_share}",
         ]
         ckpt = train_round(out / f"round_{r}" / "train", overrides, log)
         rows.append(_row(r, ckpt, episodes, val_score(ckpt, out / f"round_{r}")))

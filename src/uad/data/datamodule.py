@@ -5,6 +5,8 @@
 stacked, ROIs / GT boxes / meta kept as per-sample lists). Samples are pure functions of their index,
 so results do not depend on the number of workers; the worker init only pins each worker to one
 thread and seeds its global RNGs from the loader's per-worker seed, for any library that reads them.
+`driven_share` gives a train split's aggregation rounds that share of the draws (DAgger's data mix:
+a few hundred aggregated samples beside thousands of clean ones would otherwise barely be drawn).
 """
 
 from __future__ import annotations
@@ -29,16 +31,20 @@ def seed_worker(worker_id: int) -> None:
 
 class EpochSeededSampler(Sampler[int]):
     """Shuffles with a generator seeded by (seed, epoch), not by the global RNG: a run resumed from a
-    checkpoint draws exactly the batches the uninterrupted run would (Lightning calls set_epoch)."""
+    checkpoint draws exactly the batches the uninterrupted run would (Lightning calls set_epoch).
+    With `weights` [length] an epoch is `length` draws with replacement in those proportions."""
 
-    def __init__(self, length: int, seed: int = 0):
+    def __init__(self, length: int, seed: int = 0, weights: torch.Tensor | None = None):
         self.length, self.seed, self.epoch = length, int(seed), 0
+        self.weights = weights
 
     def set_epoch(self, epoch: int) -> None:
         self.epoch = int(epoch)
 
     def __iter__(self):
         generator = torch.Generator().manual_seed(self.seed * 100_003 + self.epoch)
+        if self.weights is not None:
+            return iter(torch.multinomial(self.weights, self.length, True, generator=generator).tolist())
         return iter(torch.randperm(self.length, generator=generator).tolist())
 
     def __len__(self) -> int:
@@ -59,6 +65,7 @@ class UADDataModule(L.LightningDataModule):
         val_split: str = "val",
         test_split: str = "test",
         seed: int = 0,
+        driven_share: float | None = None,
     ):
         super().__init__()
         if not callable(dataset):
@@ -76,6 +83,9 @@ class UADDataModule(L.LightningDataModule):
         self.splits = {"train": train_split, "val": val_split, "test": test_split}
         self.datasets: dict = {}
         self.seed = int(seed)
+        if driven_share is not None and not 0.0 < float(driven_share) < 1.0:
+            raise ValueError(f"UADDataModule: driven_share must be in (0, 1) or null, got {driven_share}")
+        self.driven_share = driven_share
 
     def dataset(self, role: str):
         """The dataset for a role ('train', 'val', 'test'), built on first use."""
@@ -88,13 +98,26 @@ class UADDataModule(L.LightningDataModule):
         for role in roles.get(stage, ("train", "val", "test")):
             self.dataset(role)
 
+    def train_weights(self, dataset) -> torch.Tensor | None:
+        """Per-sample draw weights giving the train split's aggregation rounds `driven_share` of the
+        draws (the rest spread evenly over the clean and recovery samples); None for uniform draws."""
+        if self.driven_share is None:
+            return None
+        rounds = getattr(dataset, "sample_kinds", lambda: None)()
+        if rounds is None or not (rounds == "aggregation").any() or (rounds == "aggregation").all():
+            return None
+        driven = torch.from_numpy(rounds == "aggregation")
+        share = float(self.driven_share)
+        return torch.where(driven, share / driven.sum(), (1.0 - share) / (~driven).sum()).double()
+
     def _loader(self, role: str, shuffle: bool, batch_size: int) -> DataLoader:
         workers = self.num_workers
         dataset = self.dataset(role)
+        weights = self.train_weights(dataset) if shuffle else None
         return DataLoader(
             dataset,
             batch_size=batch_size,
-            sampler=EpochSeededSampler(len(dataset), self.seed) if shuffle else None,
+            sampler=EpochSeededSampler(len(dataset), self.seed, weights) if shuffle else None,
             num_workers=workers,
             collate_fn=collate,
             pin_memory=self.pin_memory,

@@ -164,6 +164,11 @@ class SyntheticTownDataset(Dataset):
                 paths.insert(0, str(recovery_round(config)))
         return [load_round(p) for p in paths], paths
 
+    def sample_kinds(self) -> np.ndarray:
+        """[len] the source of every sample: "clean", or the kind of its drive round."""
+        kinds = [self.rounds[r]["kind"] for r, _, _ in self.driven_index]
+        return np.array(["clean"] * self.num_clean + kinds)
+
     @property
     def num_clean(self) -> int:
         return self.num_scenes * KEYFRAMES
