@@ -5,16 +5,15 @@
 
 The layout (rows, mean ± std over seeds, failed / missing cells, FPS, the same-input baseline
 columns), the paired differences against the full method with their bootstrap intervals and the
-verdicts on the paper's claims are `uad.ablation_tables`; this is its command line (`--help` prints the
-package's documentation).
+verdicts on the paper's claims are `uad.ablations`; this is the command line of `uad.ablations.cli`
+(`--help` prints its documentation).
 """
 
 from __future__ import annotations
 
 import sys
 
-import uad.ablation_tables
-from uad.ablation_tables import main
+from uad.ablations.cli import main
 
 if __name__ == "__main__":
-    sys.exit(0 if main(description=uad.ablation_tables.__doc__) else 1)
+    sys.exit(0 if main() else 1)

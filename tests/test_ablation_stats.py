@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 import yaml
 
-from uad.ablation_tables import main
-from uad.ablation_tables.claims import CONTRADICTED, INCONCLUSIVE, NOT_MEASURED, REPRODUCED, verdict
-from uad.ablation_tables.paired import Paired, paired_difference
-from uad.ablation_tables.seeds import MeanStd
-from uad.evaluation import MODEL_ROW
+from uad.ablations.cli import main
+from uad.ablations.paired import Paired, paired_difference
+from uad.ablations.seeds import MeanStd
+from uad.ablations.verdicts import CONTRADICTED, INCONCLUSIVE, NOT_MEASURED, REPRODUCED, verdict
 from uad.metrics import per_sample as ps
+from uad.open_loop import MODEL_ROW
 
 T = 6
 TOKENS = [f"town-val-0000-{i:02d}" for i in range(40)]

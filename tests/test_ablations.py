@@ -16,7 +16,7 @@ from omegaconf import OmegaConf
 from train_helpers import REPO, TINY, run_script
 from uad import CONFIG_DIR
 from uad.ablations import TABLES, table_of
-from uad.evaluation import MODEL_ROW, Evaluation
+from uad.open_loop import MODEL_ROW, Evaluation
 
 CONF = Path(CONFIG_DIR)
 # keys that follow a row's value by interpolation or by the row's config-group choice
@@ -116,7 +116,7 @@ def _metrics(l2: float, col: float) -> dict:
 
 
 def _report(model: dict, same: dict, ego_status: bool = False) -> dict:
-    """A metrics.json as uad.evaluation writes it: the model row and its same-input baseline's row."""
+    """A metrics.json as uad.open_loop writes it: the model row and its same-input baseline's row."""
     name, title = ("ego_state_mlp", "Ego-state MLP") if ego_status else ("ego_motion_mlp", "Ego-motion MLP")
     reads = ("ego_motion", "command", "ego_status") if ego_status else ("ego_motion", "command")
     rows = {MODEL_ROW: model, title: same}
@@ -288,7 +288,7 @@ def test_seed_sweep_collects_into_mean_std_and_the_next_table_reuses_it(tmp_path
     """Two seeds of Tab. 3's full method train and collect into one mean ± std cell; their per-sample
     files reproduce metrics.json on the same val samples; Tab. 4's full method (the same resolved
     config) then reuses both runs instead of training."""
-    from uad.ablation_tables.seeds import MeanStd
+    from uad.ablations.seeds import MeanStd
     from uad.metrics import per_sample
 
     common = [*TINY, *SMALLER, "baseline=[mean_trajectory]", f"paths.log_dir={tmp_path / 'logs'}", "seed=1,2"]

@@ -58,7 +58,7 @@ from PIL import Image
 
 import test_labels_cache
 from train_helpers import REPO, TINY, TINY_EVAL, run_script
-from uad.evaluation import MODEL_ROW, read_metrics
+from uad.open_loop import MODEL_ROW, read_metrics
 
 tiny_gdino = test_labels_cache.tiny_gdino  # the module fixture: a GroundingDINO built offline, reused
 

@@ -1,4 +1,5 @@
-"""`python eval.py ckpt_path=... [data=...]`: every protocol on one split of a checkpoint.
+"""`python eval.py ckpt_path=... [data=...]`: every protocol on one split of a checkpoint (the command;
+the evaluation itself is `uad.open_loop`).
 
 Writes metrics.json, tables.md and the objectness PR/ROC figure into the run directory, with every
 non-visual baseline of `baseline=[...]` scored on the same batches. A checkpoint
@@ -17,8 +18,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from uad import CONFIG_DIR
 from uad.checkpoint import config_differences, load_checkpoint, resolve_ckpt_path
-from uad.evaluation import run_evaluation, write_report
 from uad.lit import UADLitModule
+from uad.open_loop import run_evaluation, write_report
 
 
 def evaluate(cfg: DictConfig) -> tuple[dict, dict]:

@@ -20,9 +20,9 @@ from omegaconf import DictConfig, OmegaConf, open_dict
 
 from uad import CONFIG_DIR, ddp_hydra, run_reuse
 from uad.checkpoint import config_differences, load_checkpoint, resolve_ckpt_path, run_dir_of
-from uad.evaluation import MODEL_ROW, Evaluation, run_evaluation, write_report
 from uad.instantiate import instantiate_callbacks, instantiate_loggers
 from uad.lit import UADLitModule
+from uad.open_loop import MODEL_ROW, Evaluation, run_evaluation, write_report
 
 
 def train(cfg: DictConfig) -> tuple[dict, dict]:

@@ -2,7 +2,7 @@
 
 Every claim names the rows, the metric (NoAvg Avg L2 / Avg collision, or one horizon) and the sign
 the paper's numbers have (-1: the first row is lower). `scripts/make_tables.py` decides each one from
-the paired difference and its 95 % bootstrap interval (`uad.ablation_tables.claims`). Claims that do
+the paired difference and its 95 % bootstrap interval (`uad.ablations.verdicts`). Claims that do
 not compare two rows on the same samples (Tab. 7's "every method does better going straight than
 turning" compares commands within a row) are left out. A "brings no gain" claim (Tab. 8) is written
 with the sign of the paper's numbers (the head row is worse), so it reads "reproduced" only when the

@@ -25,7 +25,7 @@ class Claim:
     """One claim of the paper's text as a comparison the numbers decide: the paired difference
     `row - against` of `metric` (NoAvg, per sample: `l2` / `col` = Avg over 1/2/3 s, `l2_3s` = one
     horizon) is expected to have sign `sign` (-1: row lower). `command` restricts it to one command's
-    samples (Tab. 7). Verdicts: `uad.ablation_tables.claims`."""
+    samples (Tab. 7). Verdicts: `uad.ablations.verdicts`."""
 
     text: str  # the paper's words, with its numbers
     row: str

@@ -3,7 +3,7 @@
 Why: across training seeds of one recipe the driving score moves by about ±3 (docs/closed_loop.md),
 so one checkpoint per recipe cannot rank two recipes. Every run drives the same routes, so the
 difference can be paired by (training seed, route), and the interval is the same two-level bootstrap
-as the ablation tables' (`uad.ablation_tables.paired.paired_difference`: draw the seeds with
+as the ablation tables' (`uad.ablations.paired.paired_difference`: draw the seeds with
 replacement, resample each drawn seed's routes): it excludes 0 only when the seeds agree.
 """
 
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from uad.ablation_tables.paired import Paired, paired_difference
+from uad.ablations.paired import Paired, paired_difference
 
 METRICS = ("ds", "rc", "rc_in_lanes", "penalty", "outside_share")  # per-route keys of a route JSON
 

@@ -12,13 +12,13 @@ from uad.metrics.occupancy import (
     occupancy_from_boxes,
     upsample_occupancy,
 )
-from uad.metrics.planning import (
+from uad.metrics.per_step import (
     collisions_bevplanner,
     collisions_uniad,
     intersections_bevplanner,
     l2_per_step,
 )
-from uad.metrics.planning_metrics import PlanningMetrics
+from uad.metrics.planning_accumulator import PlanningMetrics
 from uad.metrics.tables import (
     braking_table,
     command_table,

@@ -16,7 +16,7 @@ import torch
 from torchmetrics import Metric
 
 from uad.metrics.aggregate import HORIZONS, PROTOCOL_KEYS, divisors, finalize, sample_terms
-from uad.metrics.planning import collisions_uniad, l2_per_step
+from uad.metrics.per_step import collisions_uniad, l2_per_step
 
 _QUANTITIES = ("l2", "col", "col_point")
 

@@ -1,6 +1,6 @@
 """Per-sample NoAvg quantities of every evaluated row, so that two runs can be compared sample by sample.
 
-`metrics.json` holds sums over the split; a paired comparison of two runs (`uad.ablation_tables`)
+`metrics.json` holds sums over the split; a paired comparison of two runs (`uad.ablations.paired`)
 needs each sample's numbers. `PerSampleRecorder` keeps, per row (the model and each baseline), the
 UniAD/NoAvg quantities of every step: L2 with masked steps counted 0 (`l2_per_step`) and the box
 collision with the GT-collision exclusion and the validity mask applied (`aggregate.sample_terms`'
@@ -12,7 +12,7 @@ Under DDP each rank records its own samples; `gather()` collects them on every r
 record of each token (the distributed sampler repeats samples to even out the ranks), so the file is
 keyed by token and the same on any number of ranks up to order.
 
-File (`per_sample.npz`, written by `uad.evaluation.write_report`): `token` str [S], `command` int8 [S],
+File (`per_sample.npz`, written by `uad.open_loop.write_report`): `token` str [S], `command` int8 [S],
 `braking` int8 [S], `rows` str [R] (row names: "model", then the baseline names), and per row
 `l2__<row>` float32 [S, T], `col__<row>` bool [S, T].
 """
@@ -25,7 +25,7 @@ import numpy as np
 import torch
 
 from uad.metrics.aggregate import HORIZONS, STEPS_PER_SECOND
-from uad.metrics.planning import collisions_uniad, l2_per_step
+from uad.metrics.per_step import collisions_uniad, l2_per_step
 
 MODEL = "model"
 HORIZON_INDEX = tuple(h * STEPS_PER_SECOND - 1 for h in HORIZONS)  # steps of 1 s, 2 s, 3 s: (1, 3, 5)

@@ -1,7 +1,7 @@
 """The paper's claims about a table (`uad.ablations.claims`), decided from the numbers alone.
 
 A claim says the paired difference `row - against` of a metric has a sign. From its 95 % bootstrap
-interval (`uad.ablation_tables.paired`): the interval lies entirely on the expected side of 0 ->
+interval (`uad.ablations.paired`): the interval lies entirely on the expected side of 0 ->
 "reproduced"; entirely on the other side -> "contradicted"; it contains 0 -> "inconclusive" (the
 numbers cannot tell the effect from sampling noise). A claim whose rows lack per-sample results
 (missing or failed jobs, or metrics written before per_sample.npz) is "not measured".
@@ -9,8 +9,8 @@ numbers cannot tell the effect from sampling noise). A claim whose rows lack per
 
 from __future__ import annotations
 
-from uad.ablation_tables.paired import Paired, compare
 from uad.ablations import Claim, Table
+from uad.ablations.paired import Paired, compare
 
 REPRODUCED, CONTRADICTED, INCONCLUSIVE, NOT_MEASURED = (
     "reproduced",

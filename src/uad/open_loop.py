@@ -1,4 +1,5 @@
-"""Evaluation of a checkpoint on one split, shared by `uad.train` (after fitting) and `uad.eval`.
+"""Open-loop evaluation of a checkpoint on one split: the library behind `uad.eval` (the `eval.py`
+command) and `uad.train` (after fitting); the closed loop is `uad.closed_loop`.
 
 One pass over the split updates the model's metrics and every non-visual baseline's (`uad.baselines`,
 fitted once per run on the train split's planning inputs, no pixels), so the baselines cost no extra

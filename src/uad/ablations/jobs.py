@@ -19,8 +19,8 @@ import yaml
 
 from uad.ablations import Table, table_of
 from uad.callbacks.train_terms import read_train_terms
-from uad.evaluation import Evaluation, read_metrics
 from uad.metrics import per_sample
+from uad.open_loop import Evaluation, read_metrics
 
 
 @dataclass

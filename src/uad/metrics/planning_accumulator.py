@@ -28,7 +28,7 @@ from uad.metrics.aggregate import (
     finalize,
     sample_terms,
 )
-from uad.metrics.planning import (
+from uad.metrics.per_step import (
     collisions_bevplanner,
     collisions_uniad,
     intersections_bevplanner,

@@ -8,7 +8,7 @@ one machine. Seeds share the model, so a row is timed once.
 
 from __future__ import annotations
 
-from uad.ablation_tables.jobs import Job, finished
+from uad.ablations.jobs import Job, finished
 
 
 def measure_fps(job: Job, device: str, iters: int) -> float:

@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 
-from uad.ablation_tables.jobs import Job, finished
-from uad.evaluation import MODEL_ROW
+from uad.ablations.jobs import Job, finished
+from uad.open_loop import MODEL_ROW
 
 
 class MeanStd(float):

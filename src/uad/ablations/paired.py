@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from uad.ablation_tables.jobs import Job, finished
+from uad.ablations.jobs import Job, finished
 from uad.geometry.driving import COMMAND_NAMES
 from uad.metrics.per_sample import MODEL, sample_values
 

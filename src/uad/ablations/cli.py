@@ -1,14 +1,24 @@
-"""`scripts/make_tables.py`: write tables.md and tables.tex for one ablation multirun."""
+"""An ablation multirun collected into the paper's table (`scripts/make_tables.py` is this command line).
+
+Each job dir `<dir>/<num>/` names its row in `.hydra/overrides.yaml` (`+rows/<table>=<row>`) and its
+seed in `.hydra/config.yaml`; the row order, labels and switch columns come from
+`uad.ablations.TABLES`. Every row of the paper's table is printed: a row whose jobs all left no
+`metrics.json` reads "failed" (the reason from its log when there is one), a row no job ran reads
+"missing". Then, for every row against the table's reference row (the full method), the paired
+difference of Avg L2 and Avg collision with a 95 % bootstrap interval, and the paper's claims about
+the table, each reproduced / contradicted / inconclusive; then the list of jobs. Writes tables.md and
+tables.tex.
+"""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
-from uad.ablation_tables.claims import claims_table
-from uad.ablation_tables.fps import table_fps
-from uad.ablation_tables.jobs import find_jobs
-from uad.ablation_tables.layout import job_list, paired_table, render
+from uad.ablations.fps import table_fps
+from uad.ablations.jobs import find_jobs
+from uad.ablations.layout import job_list, paired_table, render
+from uad.ablations.verdicts import claims_table
 
 METHOD = (
     "Cells: mean ± std over the row's seeds (sample std). Paired differences: row minus the reference "
@@ -21,10 +31,10 @@ METHOD = (
 )
 
 
-def main(argv: list[str] | None = None, description: str | None = None) -> Path:
+def main(argv: list[str] | None = None) -> Path:
     """Write tables.md and tables.tex, print the Markdown, return the path of tables.md."""
     parser = argparse.ArgumentParser(
-        description=description or __doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("multirun", type=Path, help="the multirun dir (holds <num>/ job dirs)")
     parser.add_argument("--out", type=Path, default=None, help="output dir (default: the multirun dir)")

@@ -1,7 +1,7 @@
 """An ablation multirun laid out like the paper's table (Markdown and LaTeX).
 
 Row order, labels and switch columns come from `uad.ablations.TABLES`; every cell is the mean ± std
-over the row's seeds (`uad.ablation_tables.seeds`). Columns are the paper's: NoAvg L2 / collision at
+over the row's seeds (`uad.ablations.seeds`). Columns are the paper's: NoAvg L2 / collision at
 1/2/3 s and Avg (Tab. 1: NoAvg, TemAvg and the ego-status block; Tab. 7: per command), then the
 same-input baseline (its name, Avg L2, Avg collision: the non-visual baseline reading the run's own
 non-camera inputs, scored in the same evaluation), the number of seeds, logged training terms where the
@@ -14,9 +14,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from uad.ablation_tables.jobs import Job
-from uad.ablation_tables.paired import compare
-from uad.ablation_tables.seeds import (
+from uad.ablations import Table
+from uad.ablations.jobs import Job
+from uad.ablations.paired import compare
+from uad.ablations.seeds import (
     Status,
     baseline_rows,
     row_metrics,
@@ -25,7 +26,6 @@ from uad.ablation_tables.seeds import (
     seed_cell,
     train_term_cell,
 )
-from uad.ablations import Table
 from uad.metrics.tables import command_table, format_cell, latex_table, protocol_table
 
 NOAVG_KEYS = ("noavg/l2_", "noavg/col_")  # the ablation tables' columns (no point-collision, no int)
