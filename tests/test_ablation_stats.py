@@ -33,7 +33,8 @@ def _job(root: Path, num: int, table: str, row: str, seed: int, l2: np.ndarray, 
     col = np.zeros((len(l2), T), bool) if col is None else col
     record = {"l2": np.repeat(l2[:, None], T, 1).astype(np.float32), "col": col}
     data = {"token": np.array(TOKENS[: len(l2)]), "command": np.full(len(l2), 2, np.int8)}
-    data.update(braking=np.full(len(l2), -1, np.int8), rows={ps.MODEL: record})
+    data.update(braking=np.full(len(l2), -1, np.int8), ground_truth=np.ones(len(l2), np.int8))
+    data["rows"] = {ps.MODEL: record}
     data["command"][:10] = 1  # ten left turns
     ps.save(data, job / "per_sample.npz")
     means = _row_metrics(

@@ -17,7 +17,7 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `python train.py experiment=uad_base trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes` | test_train_uad_base_ddp_on_the_nuscenes_fixture |
 | `python train.py -m ablation=losses [experiment=synthetic]` | tests/test_ablations.py::test_tiny_losses_sweep_end_to_end |
 | `python scripts/make_tables.py <multirun dir>` | test_make_tables_collects_a_multirun |
-| `python eval.py ckpt_path=<ckpt or run dir or last> [data=…]` | test_eval_last_checkpoint_reproduces_the_train_time_metrics |
+| `python eval.py ckpt_path=<ckpt or run dir or last> [data=…]` | test_eval_last_checkpoint_reproduces_the_train_time_metrics, test_train_on_town_raw_logs_with_cached_grounding_dino_rois |
 | `python scripts/pseudo_labels.py data=nuscenes detector=grounding_dino data.dataset.root=…` | test_pseudo_labels_grounding_dino_on_the_nuscenes_fixture |
 | `python scripts/export_raw_log.py town --out /data/raw_logs/town [--rig stp3]` | test_export_raw_log_from_the_town |
 | `python scripts/export_raw_log.py nuscenes --root /data/nuscenes --version v1.0-mini --out /data/raw_logs/nus` | test_export_raw_log_from_nuscenes |
@@ -45,6 +45,7 @@ name, or when the table names a test that does not exist.
 from __future__ import annotations
 
 import json
+import math
 import os
 import re
 import shutil
@@ -266,7 +267,8 @@ def test_export_raw_log_from_nuscenes(nuscenes_root, tmp_path):
 
 @pytest.mark.slow
 def test_train_on_town_raw_logs_with_cached_grounding_dino_rois(town_raw_logs, tiny_gdino, tmp_path):
-    """town -> raw log -> GroundingDINO ROI cache -> train and evaluate, with no label on the way."""
+    """town -> raw log -> GroundingDINO ROI cache -> train and evaluate, with no label on the way; then
+    `eval.py data=raw_log` on the run: no ground truth, so collision and intersection read n/a."""
     out, _ = town_raw_logs
     cache = tmp_path / "roi"
     data = ["data=raw_log", f"data.dataset.root={out}", "data.num_workers=0"]
@@ -290,6 +292,25 @@ def test_train_on_town_raw_logs_with_cached_grounding_dino_rois(town_raw_logs, t
     saved = yaml.safe_load((run / "config_resolved.yaml").read_text())
     assert saved["data"]["dataset"]["_target_"] == "uad.data.raw_log.RawLogDataset"
     print(f"raw-log toy run: L2 avg {ours['noavg/l2_avg']:.3f} m on {int(ours['noavg/n'])} val sample")
+    # `eval.py data=raw_log`: a raw log has no occupancy or road boundary, so collision and intersection
+    # are null in metrics.json and n/a in every printed table, never 0.00; L2 is measured
+    toy_eval = [o for o in TINY_EVAL if not o.startswith("data.dataset.num_scenes")]
+    args = ["eval.py", *data, "detector=cached", f"detector.cache_dir={cache}", f"ckpt_path={run}", *toy_eval]
+    args += [*ONE_STEP[:3], ONE_STEP[-1], "labels.conf_threshold=0.0", f"hydra.run.dir={tmp_path / 'eval'}"]
+    log = ok(run_script(args, REPO))
+    rows = read_metrics(tmp_path / "eval" / "metrics.json").rows
+    for title, metrics in rows.items():
+        needs_gt = [k for k in metrics if k.split("/")[-1].startswith(("col", "int_"))]
+        # the commands the one val sample does not have read NaN ("-"), as on every source
+        assert metrics["noavg/l2_avg"] > 0 and metrics["noavg/col_avg"] is None, title
+        assert [k for k in needs_gt if metrics[k] is not None and not math.isnan(metrics[k])] == [], title
+    printed = [ln for ln in log.splitlines() if ln.startswith((f"| {MODEL_ROW} |", "| Mean trajectory |"))]
+    protocol_rows = [ln for ln in printed if ln.count("|") == 14]  # name, 4 L2, 4 collision, 4 intersection
+    assert len(protocol_rows) == 2 * 3, printed  # both rows in the three protocol tables
+    for line in protocol_rows:
+        cells = [c.strip() for c in line.strip("|").split("|")][1:]
+        assert cells[4:] == ["n/a"] * 8 and all(c[0].isdigit() for c in cells[:4]), line
+    print("eval.py data=raw_log, NoAvg:", protocol_rows[0])
 
 
 @pytest.mark.slow

@@ -147,14 +147,16 @@ class UADLitModule(L.LightningModule):
         self.results[stage] = results
         self.per_sample[stage] = self.recorders[stage].gather()  # a collective under DDP: every rank
         self.recorders[stage].reset()
-        # the logger gets every model metric and each baseline's headline numbers
+        # the logger gets every model metric and each baseline's headline numbers; a metric the source
+        # has no ground truth for (None) is not logged rather than logged as a number
         values = {f"{stage}/{k}": v for k, v in results["model"].items()}
         for name in self.baselines:
             values.update(
                 {f"{stage}_baseline/{name}/{k}": results[name][k] for k in ("noavg/l2_avg", "noavg/col_avg")}
             )
         self.log_dict(
-            {k: torch.as_tensor(v, dtype=torch.float32) for k, v in values.items()}, sync_dist=False
+            {k: torch.as_tensor(v, dtype=torch.float32) for k, v in values.items() if v is not None},
+            sync_dist=False,
         )
         metrics = [self.planning[stage], self.objectness[stage], *self.baseline_planning[stage].values()]
         for metric in [*metrics, *self.braking[stage].values()]:

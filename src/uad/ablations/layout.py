@@ -26,7 +26,7 @@ from uad.ablations.seeds import (
     seed_cell,
     train_term_cell,
 )
-from uad.metrics.tables import command_table, format_cell, latex_table, protocol_table
+from uad.metrics.tables import command_table, format_cell, latex_table, lookup, protocol_table
 
 NOAVG_KEYS = ("noavg/l2_", "noavg/col_")  # the ablation tables' columns (no point-collision, no int)
 SAME_INPUT_HEAD = ("Same-input baseline", "its L2 Avg", "its Col. Avg")
@@ -36,7 +36,7 @@ COMMANDS = (("", "Overall"), ("straight", "go straight"), ("left", "turn left"),
 def same_input_cells(jobs, l2_key: str = "noavg/l2_avg", col_key: str = "noavg/col_avg", tex=False) -> list:
     """The three same-input columns of one row: baseline name, its Avg L2, its Avg collision."""
     title, metrics = same_input_metrics(jobs)
-    values = [metrics.get(k) for k in (l2_key, col_key)]
+    values = [lookup(metrics, k) for k in (l2_key, col_key)]
     return [title or metrics.status, *(format_cell(v, 2, tex) for v in values)]
 
 

@@ -7,16 +7,17 @@ cannot tell it from luck.
 
 Method (`paired_difference`): for each seed that both rows ran, the per-sample values (NoAvg, from
 `per_sample.npz`: `uad.metrics.per_sample.sample_values`) are matched by sample token, optionally
-restricted to one command's samples, and d_i = row_i - reference_i. The estimate is the mean over
-seeds of the mean over samples of d. The interval is a two-level percentile bootstrap over seeds and
-samples: `n_boot` times, draw as many seeds as were paired, with replacement (the training runs), for
-each draw resample that seed's samples with replacement (the val split), take each draw's mean and
-average the draws; the 2.5th and 97.5th percentiles of those replicates bound the 95 % interval. So a
-seed that points the other way widens the interval: with three seeds, all three draws take one and
-the same seed in 1 replicate of 27 per seed (3.7 %, more than a 2.5 % tail), so each bound reaches
-about the most extreme seed's estimate and an interval excludes 0 only when the seeds agree. With one
-seed only the samples are resampled. The RNG is numpy's default generator seeded with `rng_seed`
-(default 0), seeds in sorted order, so the same files give the same interval.
+restricted to one command's samples (collision: always to the samples with ground truth), and d_i =
+row_i - reference_i. The estimate is the mean over seeds of the mean over samples of d. The interval is
+a two-level percentile bootstrap over seeds and samples: `n_boot` times, draw as many seeds as were
+paired, with replacement (the training runs), for each draw resample that seed's samples with
+replacement (the val split), take each draw's mean and average the draws; the 2.5th and 97.5th
+percentiles of those replicates bound the 95 % interval. So a seed that points the other way widens the
+interval: with three seeds, all three draws take one and the same seed in 1 replicate of 27 per seed
+(3.7 %, more than a 2.5 % tail), so each bound reaches about the most extreme seed's estimate and an
+interval excludes 0 only when the seeds agree. With one seed only the samples are resampled. The RNG is
+numpy's default generator seeded with `rng_seed` (default 0), seeds in sorted order, so the same files
+give the same interval.
 """
 
 from __future__ import annotations
@@ -60,6 +61,8 @@ def seed_values(jobs: list[Job] | None, metric: str, command: str | None = None,
         keep = np.ones(len(values), dtype=bool)
         if command is not None:
             keep = data["command"] == COMMAND_NAMES.index(command)
+        if metric.startswith("col"):  # a sample without ground truth has no collision to compare
+            keep &= data["ground_truth"] == 1
         out[job.seed] = (data["token"][keep], values[keep])
     return out
 

@@ -48,9 +48,10 @@ def is_count(key: str) -> bool:
 
 
 def mean_over_seeds(rows: list[dict], keep=("",)) -> dict:
-    """{key: MeanStd} over the flat metric dicts of several seeds (keys they all have, prefix in keep)."""
+    """{key: MeanStd} over the flat metric dicts of several seeds (keys they all have, prefix in keep);
+    None for a metric some seed could not measure (null: no ground truth), as in metrics.json."""
     keys = [k for k in rows[0] if k.startswith(keep) and all(k in r for r in rows)]
-    return {k: MeanStd([r[k] for r in rows]) for k in keys}
+    return {k: None if any(r[k] is None for r in rows) else MeanStd([r[k] for r in rows]) for k in keys}
 
 
 def row_metrics(jobs: list[Job] | None, keep=("",), counts: dict | None = None, title: str = MODEL_ROW):

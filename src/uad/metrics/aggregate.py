@@ -88,6 +88,12 @@ def finalize(sums: torch.Tensor, divisor: torch.Tensor, count: torch.Tensor, qua
     return out
 
 
+def not_available(quantity: str) -> dict:
+    """The keys of `finalize` with null values: the samples lack the ground truth the quantity needs
+    (a raw log has no occupancy or road boundary), which must never read as a perfect 0."""
+    return {**{f"{quantity}_{h}s": None for h in HORIZONS}, f"{quantity}_avg": None}
+
+
 def aggregate(l2, collisions, mask, protocol: str, intersections=None) -> dict:
     """Protocol values at 1 s / 2 s / 3 s and their average (see module doc), plus the sample count `n`.
 

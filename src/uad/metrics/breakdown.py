@@ -29,6 +29,16 @@ def flags_of(batch: dict, flag: str) -> torch.Tensor | None:
     return torch.tensor([bool(m[flag]) for m in meta], device=batch["gt_traj"].device)
 
 
+def ground_truth_flags(batch: dict) -> torch.Tensor:
+    """bool [B]: the samples whose evaluation-only keys hold ground truth. A source without it (a raw
+    log: empty occupancy and boundary) sets `meta[i]["ground_truth"] = False`; no flag means it has it."""
+    meta = batch.get("meta") or [{}] * batch["gt_traj"].shape[0]
+    return torch.tensor(
+        [not isinstance(m, dict) or bool(m.get("ground_truth", True)) for m in meta],
+        device=batch["gt_traj"].device,
+    )
+
+
 class FlagBreakdown(Metric):
     """`update(pred [B, T, 2], batch, flags bool [B])`; batch with gt_traj, gt_traj_mask, occupancy."""
 

@@ -4,16 +4,17 @@
 needs each sample's numbers. `PerSampleRecorder` keeps, per row (the model and each baseline), the
 UniAD/NoAvg quantities of every step: L2 with masked steps counted 0 (`l2_per_step`) and the box
 collision with the GT-collision exclusion and the validity mask applied (`aggregate.sample_terms`'
-`col`), beside each sample's token, command and braking flag (-1 where the source has none).
+`col`), beside each sample's token, command, braking flag (-1 where the source has none) and
+ground-truth flag (0 for a sample without occupancy, a raw log's: its `col` is not a measurement).
 Averaging `l2[:, (1, 3, 5)]` over samples and horizons gives exactly `noavg/l2_avg` of metrics.json
-(x 100 for `col` -> `noavg/col_avg`), as NoAvg divides by all samples.
+(x 100 for `col` over the samples with ground truth -> `noavg/col_avg`), as NoAvg divides by all samples.
 
 Under DDP each rank records its own samples; `gather()` collects them on every rank and keeps the first
 record of each token (the distributed sampler repeats samples to even out the ranks), so the file is
 keyed by token and the same on any number of ranks up to order.
 
 File (`per_sample.npz`, written by `uad.open_loop.write_report`): `token` str [S], `command` int8 [S],
-`braking` int8 [S], `rows` str [R] (row names: "model", then the baseline names), and per row
+`braking` int8 [S], `ground_truth` int8 [S] (files without it: every sample has it), `rows` str [R] (row names: "model", then the baseline names), and per row
 `l2__<row>` float32 [S, T], `col__<row>` bool [S, T].
 """
 
@@ -25,10 +26,12 @@ import numpy as np
 import torch
 
 from uad.metrics.aggregate import HORIZONS, STEPS_PER_SECOND
+from uad.metrics.breakdown import ground_truth_flags
 from uad.metrics.per_step import collisions_uniad, l2_per_step
 
 MODEL = "model"
 HORIZON_INDEX = tuple(h * STEPS_PER_SECOND - 1 for h in HORIZONS)  # steps of 1 s, 2 s, 3 s: (1, 3, 5)
+SAMPLE_KEYS = ("token", "command", "braking", "ground_truth")  # one value per sample, shared by the rows
 
 
 class PerSampleRecorder:
@@ -41,6 +44,7 @@ class PerSampleRecorder:
         self.token: list[str] = []
         self.command: list[int] = []
         self.braking: list[int] = []
+        self.ground_truth: list[int] = []
         self.rows: dict[str, dict[str, list]] = {}
 
     def __len__(self) -> int:
@@ -52,6 +56,7 @@ class PerSampleRecorder:
         self.token += [str(m.get("token", f"#{start + i}")) for i, m in enumerate(meta)]
         self.command += [int(c) for c in batch["command"].tolist()]
         self.braking += [int(bool(m["braking"])) if "braking" in m else -1 for m in meta]
+        self.ground_truth += [int(g) for g in ground_truth_flags(batch).tolist()]
 
     def add(self, row: str, pred: torch.Tensor, batch: dict) -> None:
         gt, mask = batch["gt_traj"], batch["gt_traj_mask"]
@@ -63,7 +68,8 @@ class PerSampleRecorder:
         record["col"].append((col["box"] & ~col["gt_box"] & valid).cpu())  # (B, T)
 
     def result(self) -> dict:
-        """{"token", "command", "braking", "rows": {row: {"l2": [S, T], "col": [S, T]}}} as numpy."""
+        """{"token", "command", "braking", "ground_truth", "rows": {row: {"l2": [S, T], "col": [S, T]}}}
+        as numpy."""
         rows = {}
         for name, record in self.rows.items():
             rows[name] = {k: torch.cat(v).numpy() for k, v in record.items()}
@@ -75,6 +81,7 @@ class PerSampleRecorder:
             "token": np.array(self.token, dtype=str),
             "command": np.array(self.command, dtype=np.int8),
             "braking": np.array(self.braking, dtype=np.int8),
+            "ground_truth": np.array(self.ground_truth, dtype=np.int8),
             "rows": rows,
         }
 
@@ -93,7 +100,7 @@ def merge(parts: list[dict]) -> dict:
     token = np.concatenate([p["token"] for p in parts])
     _, first = np.unique(token, return_index=True)
     keep = np.sort(first)
-    out = {k: np.concatenate([p[k] for p in parts])[keep] for k in ("token", "command", "braking")}
+    out = {k: np.concatenate([p[k] for p in parts])[keep] for k in SAMPLE_KEYS}
     names = parts[0]["rows"]
     out["rows"] = {
         n: {q: np.concatenate([p["rows"][n][q] for p in parts])[keep] for q in ("l2", "col")} for n in names
@@ -102,7 +109,7 @@ def merge(parts: list[dict]) -> dict:
 
 
 def save(per_sample: dict, path: str | Path) -> None:
-    arrays = {k: per_sample[k] for k in ("token", "command", "braking")}
+    arrays = {k: per_sample[k] for k in SAMPLE_KEYS}
     arrays["rows"] = np.array(list(per_sample["rows"]), dtype=str)
     for name, record in per_sample["rows"].items():
         arrays[f"l2__{name}"] = record["l2"].astype(np.float32)
@@ -113,7 +120,9 @@ def save(per_sample: dict, path: str | Path) -> None:
 def load(path: str | Path) -> dict:
     """The dict `save` wrote (the layout of `PerSampleRecorder.result`)."""
     with np.load(path, allow_pickle=False) as data:
-        out = {k: data[k] for k in ("token", "command", "braking")}
+        out = {k: data[k] for k in SAMPLE_KEYS if k != "ground_truth"}
+        has = "ground_truth" in data.files  # written before the flag: every source then had ground truth
+        out["ground_truth"] = data["ground_truth"] if has else np.ones(len(out["token"]), dtype=np.int8)
         out["rows"] = {str(n): {"l2": data[f"l2__{n}"], "col": data[f"col__{n}"]} for n in data["rows"]}
     return out
 

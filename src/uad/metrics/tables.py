@@ -9,8 +9,9 @@
 * `comparison_table`: model minus its same-input baseline, Avg L2 / Avg Col, overall, per command
   and on the braking split.
 * `latex_table`: the booktabs variant of `protocol_table` for the ablation scripts.
-Missing or NaN values print as "-"; a string value prints as is (make_tables.py: "failed", "missing");
-a value with a `std` and `n` > 1 (make_tables.py's mean over seeds) prints as "mean ± std".
+Missing or NaN values print as "-"; a null value (None: ground truth the source lacks, e.g. a raw
+log's collision) prints as "n/a", never as 0; a string value prints as is (make_tables.py: "failed",
+"missing"); a value with a `std` and `n` > 1 (make_tables.py's mean over seeds) prints as "mean ± std".
 Extra columns (`lead` before the metrics, `trail` after them: {title: one cell per row}) carry an
 ablation's switches and FPS; in `latex_table` their cells are LaTeX source.
 """
@@ -35,6 +36,7 @@ COMMAND_COLUMNS = (
 )
 BREAKDOWN_COLUMNS = (("braking", "expert brakes for an obstacle"), ("not_braking", "other samples"))
 _SUFFIXES = [f"{h}s" for h in HORIZONS] + ["avg"]
+NOT_AVAILABLE = "n/a"
 
 
 def _columns(rows: Mapping[str, Mapping], protocol: str) -> list[tuple[str, list[str]]]:
@@ -49,6 +51,13 @@ def _columns(rows: Mapping[str, Mapping], protocol: str) -> list[tuple[str, list
     if any(inter[-1] in r for r in rows.values()):
         groups.append(("Intersection (%)", inter))
     return groups
+
+
+def lookup(metrics: Mapping, key: str):
+    """The cell value of `key`: "n/a" where the metric is null (not available), None where absent."""
+    if key in metrics and metrics[key] is None:
+        return NOT_AVAILABLE
+    return metrics.get(key)
 
 
 def _fmt(value, digits: int, tex: bool = False) -> str:
@@ -82,7 +91,7 @@ def protocol_table(
     align = [":---"] + [":---:"] * len(lead) + ["---:"] * (len(metric_head) + len(trail))
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join(align) + "|"]
     for i, (name, metrics) in enumerate(rows.items()):
-        cells = [_fmt(metrics.get(k), digits) for _, keys in groups for k in keys]
+        cells = [_fmt(lookup(metrics, k), digits) for _, keys in groups for k in keys]
         extra = [[str(c[i]) for c in lead.values()], [str(c[i]) for c in trail.values()]]
         lines.append("| " + " | ".join([name, *extra[0], *cells, *extra[1]]) + " |")
     return "\n".join(lines)
@@ -119,8 +128,8 @@ def command_table(
         cells = []
         for group, _ in columns:
             cells += [
-                _fmt(metrics.get(f"{_prefix(group)}{key}/l2_avg"), digits),
-                _fmt(metrics.get(f"{_prefix(group)}{key}/col_avg"), digits),
+                _fmt(lookup(metrics, f"{_prefix(group)}{key}/l2_avg"), digits),
+                _fmt(lookup(metrics, f"{_prefix(group)}{key}/col_avg"), digits),
             ]
         lines.append("| " + " | ".join([name, *cells]) + " |")
     return "\n".join(lines) + "\n"
@@ -147,8 +156,11 @@ def comparison_table(model: Mapping, baseline: Mapping, digits: int = 2) -> str:
     for quantity, title in (("l2_avg", "ΔL2 Avg (m)"), ("col_avg", "ΔCol. Avg (%)")):
         cells = []
         for group, _ in columns:
-            a, b = (m.get(f"{_prefix(group)}noavg/{quantity}") for m in (model, baseline))
-            cells.append(f"{float(a) - float(b):+.{digits}f}" if _number(a) and _number(b) else "-")
+            a, b = (lookup(m, f"{_prefix(group)}noavg/{quantity}") for m in (model, baseline))
+            if NOT_AVAILABLE in (a, b):
+                cells.append(NOT_AVAILABLE)
+            else:
+                cells.append(f"{float(a) - float(b):+.{digits}f}" if _number(a) and _number(b) else "-")
         lines.append("| " + " | ".join([title, *cells]) + " |")
     return "\n".join(lines) + "\n"
 
@@ -198,7 +210,7 @@ def latex_table(
     for i, (name, metrics) in enumerate(rows.items()):
         cells = []
         for k in keys:
-            text = _fmt(metrics.get(k), digits, tex=True)
+            text = _fmt(lookup(metrics, k), digits, tex=True)
             is_best = (
                 bold_best
                 and _number(metrics.get(k))

@@ -8,7 +8,8 @@ else from pose differences over the keyframes, as nuScenes does. ROIs come from 
 (`detector=grounding_dino`, or `cached` after scripts/pseudo_labels.py); `gt2d` and `simulated` need
 ground truth a raw log does not have and are refused. The evaluation-only keys are present but empty
 (no occupancy, no road boundary, no boxes; `meta["ground_truth"] = False`): L2 is meaningful on a raw
-log, collision and intersection rates are not.
+log, collision and intersection rates are not, and the metrics read the flag to report them as not
+available (null in metrics.json, "n/a" in the tables) instead of a perfect 0.
 
 `root` is a folder of logs (one sub-folder each) or one log; `splits` maps a split to log names
 (null: every log of `root`).
