@@ -229,10 +229,17 @@ def test_tiny_losses_sweep_end_to_end(tmp_path):
         next(ln for ln in lines if ln.startswith("| 1 ")),
         next(ln for ln in lines if ln.startswith("| 6 ")),
     )
-    for line in (first, last):
+    keys = [f"noavg/{q}_{s}" for q in ("l2", "col") for s in ("1s", "2s", "3s", "avg")]
+    for line, job in ((first, "0"), (last, "1")):
         cells = [c.strip() for c in line.strip("|").split("|")][6:]
-        assert len(cells) == 8 + 3 + 1 and all(float(c) >= 0 for c in cells[:8] + cells[9:]), line
-        assert cells[8] == "Ego-state MLP", line  # the synthetic model's (diamond inputs) same-input baseline
+        evaluation = Evaluation.from_json(json.loads((sweep / job / "metrics.json").read_text()))
+        ours, same = evaluation.rows[MODEL_ROW], evaluation.rows[evaluation.same_input_row]
+        assert evaluation.same_input_row == "Ego-state MLP"  # the synthetic model's (diamond inputs)
+        # each cell is its job's metrics.json value in its own column, then the same-input baseline's
+        expected = [f"{ours[k]:.2f}" for k in keys] + ["Ego-state MLP"]
+        expected += [f"{same[k]:.2f}" for k in ("noavg/l2_avg", "noavg/col_avg")] + ["1"]
+        assert cells == expected, line
+        assert ours["noavg/l2_avg"] > 0.01 and ours["noavg/l2_avg"] != same["noavg/l2_avg"], line
     assert sum("missing" in ln for ln in lines) == 4 + 4  # rows 2-5 in the table and in the job list
     assert (tmp_path / "out" / "tables.tex").is_file()
 

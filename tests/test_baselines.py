@@ -240,12 +240,12 @@ def test_town_rows_scores_baselines_without_rendering():
 def test_budget_rows_fit_each_budget_and_score_it():
     from uad.baselines.score import budget_rows
 
-    scenes = {"train": 1, "val": 1}
-    rows = budget_rows([(5, 2), (200, 64)], ["ego_state_mlp"], seed=3, num_scenes=scenes)
+    scenes = {"train": 1}
+    # scored on the split they are fitted on: a bigger budget must fit the one train scene better
+    rows = budget_rows([(5, 2), (200, 64)], ["ego_state_mlp"], seed=3, split="train", num_scenes=scenes)
     assert list(rows) == [("ego_state_mlp", 5, 2), ("ego_state_mlp", 200, 64)]
     small, large = rows[("ego_state_mlp", 5, 2)], rows[("ego_state_mlp", 200, 64)]
     assert small["noavg/n"] == large["noavg/n"] == 40
-    # more training data fits the town's one train scene better: the val L2 of the two must differ
-    assert small["noavg/l2_avg"] != pytest.approx(large["noavg/l2_avg"])
-    same = budget_rows([(5, 2)], ["ego_state_mlp"], seed=3, num_scenes=scenes)
+    assert large["noavg/l2_avg"] < 0.5 * small["noavg/l2_avg"], (small["noavg/l2_avg"], large["noavg/l2_avg"])
+    same = budget_rows([(5, 2)], ["ego_state_mlp"], seed=3, split="train", num_scenes=scenes)
     assert same[("ego_state_mlp", 5, 2)]["noavg/l2_avg"] == small["noavg/l2_avg"]  # a function of the seed

@@ -59,6 +59,7 @@ from PIL import Image
 
 import test_labels_cache
 from train_helpers import REPO, TINY, TINY_EVAL, run_script
+from uad.metrics import per_sample
 from uad.open_loop import MODEL_ROW, read_metrics
 
 tiny_gdino = test_labels_cache.tiny_gdino  # the module fixture: a GroundingDINO built offline, reused
@@ -148,7 +149,14 @@ def test_train_synthetic_trains_evaluates_and_prints_tables(synthetic_run):
     assert "NoAvg" in log and f"| {MODEL_ROW} |" in log and f"| {baseline} |" in log  # the printed tables
     assert (run_dir / "checkpoints" / "last.ckpt").is_file() and (run_dir / "tables.md").is_file()
     ours = evaluation.rows[MODEL_ROW]
-    assert ours["noavg/n"] == 1 and ours["noavg/l2_avg"] >= 0  # one val batch of one sample
+    assert ours["noavg/n"] == 1  # one val batch of one sample
+    # the printed NoAvg row is metrics.json's, and that is the sample's own L2 (per_sample.npz), which an
+    # untrained plan cannot bring to 0
+    l2 = per_sample.sample_values(per_sample.load(run_dir / "per_sample.npz")["rows"]["model"], "l2")
+    assert len(l2) == 1 and ours["noavg/l2_avg"] == pytest.approx(float(l2[0]), rel=1e-6) and l2[0] > 0.01
+    noavg = log.split("### NoAvg", 1)[1]
+    row = next(ln for ln in noavg.splitlines() if ln.startswith(f"| {MODEL_ROW} |"))
+    assert row.split("|")[5].strip() == f"{ours['noavg/l2_avg']:.2f}", row  # the "L2 (m) Avg" cell
 
 
 @pytest.mark.slow

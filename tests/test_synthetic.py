@@ -9,6 +9,8 @@ import torch
 from uad.data import batch as contract
 from uad.data.datamodule import UADDataModule
 from uad.data.synthetic import SyntheticTownDataset
+from uad.labels import PretextLabeler
+from uad.labels.simulated import SimulatedDetector
 
 SMALL = dict(image_size=(40, 72), num_scenes={"train": 1, "val": 1, "test": 1})
 
@@ -31,10 +33,7 @@ def _assert_same(a, b, where="sample"):
 
 @pytest.fixture(scope="module")
 def labeler():
-    labels = pytest.importorskip("uad.labels")
-    from uad.labels.simulated import SimulatedDetector
-
-    return labels.PretextLabeler(SimulatedDetector(seed=0), bev_size=50, half_range=51.2)
+    return PretextLabeler(SimulatedDetector(seed=0), bev_size=50, half_range=51.2)
 
 
 def test_full_sample_follows_the_batch_contract(labeler):

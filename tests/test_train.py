@@ -268,11 +268,9 @@ def test_ddp_sim_trains_and_evaluates_in_two_processes(tmp_path):
     for metric in ("l2", "col"):
         mean = per_sample.sample_values(data["rows"]["model"], metric).mean()
         assert mean == pytest.approx(rows["UAD (ours)"][f"noavg/{metric}_avg"], abs=1e-5)
-    assert (
-        sorted(p.name for p in tmp_path.iterdir()) == ["ddp", "logs"]
-        and not (tmp_path / "logs").exists()
-        or not any((tmp_path / "logs").rglob("metrics.json"))
-    )
+    # both ranks ran in run_dir: nothing else lies beside it but the run index under the log dir
+    written = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*") if p.is_file())
+    assert [w for w in written if not w.startswith(("ddp/", "logs/run_index/"))] == [], written
 
 
 @pytest.mark.slow
