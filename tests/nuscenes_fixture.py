@@ -8,6 +8,11 @@ records. Scenes (all in boston-seaport, keyframes every 0.5 s):
   and a traffic island (a hole) along its path.
 - scene-0553 (mini_train): a right turn, 5 m/s at -0.3 rad/s.
 - scene-0103 (mini_val): straight at 3 m/s, without CAN bus messages.
+
+Every sample_data of a keyframe shares the sample's timestamp, unless `nuscenes_timing=True`: then,
+as in nuScenes, a keyframe is a LIDAR_TOP sweep of a 20 Hz LiDAR (odd keyframes one sweep, 50 ms,
+late: 0.55 s and 0.45 s apart), and each camera fires `CAMERA_LAG_US` before it (a camera exposes
+when the spinning LiDAR sweeps across it), with its ego pose at its own time.
 """
 
 from __future__ import annotations
@@ -28,6 +33,15 @@ CAMERAS = {  # channel -> (translation in the ego frame, yaw in degrees)
     "CAM_BACK": ((0.03, 0.0, 1.57), 180.0),
     "CAM_BACK_LEFT": ((1.04, 0.48, 1.56), 110.0),
     "CAM_BACK_RIGHT": ((1.04, -0.48, 1.56), -110.0),
+}
+# with nuScenes timing: camera frame time minus the LIDAR_TOP sample time, in a real keyframe's order
+CAMERA_LAG_US = {
+    "CAM_FRONT": -35_000,
+    "CAM_FRONT_RIGHT": -27_000,
+    "CAM_FRONT_LEFT": -43_000,
+    "CAM_BACK": -10_000,
+    "CAM_BACK_LEFT": -2_000,
+    "CAM_BACK_RIGHT": -19_000,
 }
 CAR = {"ahead": 10.0, "z": 0.8, "size": (1.9, 4.5, 1.5)}  # centre 10 m ahead of the LiDAR; w, l, h
 PEDESTRIAN = {"right": 8.0, "z": 0.9, "size": (0.7, 0.7, 1.8)}
@@ -71,8 +85,8 @@ def ego_state(scene: str, t: float) -> tuple[np.ndarray, float]:
     ), yaw
 
 
-def write_nuscenes_fixture(root: Path, version: str = "v1.0-mini") -> Path:
-    """Write the dataset under `root` and return `root`."""
+def write_nuscenes_fixture(root: Path, version: str = "v1.0-mini", nuscenes_timing: bool = False) -> Path:
+    """Write the dataset under `root` and return `root` (`nuscenes_timing`: see the module doc)."""
     root = Path(root)
     t: dict[str, list] = {name: [] for name in TABLES}
     t["category"] = [
@@ -113,7 +127,7 @@ def write_nuscenes_fixture(root: Path, version: str = "v1.0-mini") -> Path:
             }
         )
     for s, (scene, spec) in enumerate(SCENES.items()):
-        _write_scene(root, t, s, scene, spec[4])
+        _write_scene(root, t, s, scene, spec[4], nuscenes_timing)
         if spec[5]:
             _write_can_bus(root, scene, spec[4])
     _add_instances(t)
@@ -132,7 +146,7 @@ TABLES = (
 )  # fmt: skip
 
 
-def _write_scene(root: Path, t: dict, s: int, scene: str, count: int) -> None:
+def _write_scene(root: Path, t: dict, s: int, scene: str, count: int, nuscenes_timing: bool) -> None:
     samples = [f"{scene}-k{k}" for k in range(count)]
     t["scene"].append(
         {
@@ -146,7 +160,8 @@ def _write_scene(root: Path, t: dict, s: int, scene: str, count: int) -> None:
         }
     )
     for k, token in enumerate(samples):
-        stamp = T0 + s * 100_000_000 + k * 500_000
+        late = 50_000 * (k % 2) if nuscenes_timing else 0
+        stamp = T0 + s * 100_000_000 + k * 500_000 + late
         nxt = samples[k + 1] if k + 1 < count else ""
         t["sample"].append(
             {
@@ -157,15 +172,17 @@ def _write_scene(root: Path, t: dict, s: int, scene: str, count: int) -> None:
                 "scene_token": f"scene-tok-{s}",
             }
         )
-        xy, yaw = ego_state(scene, 0.5 * k)
+        xy, yaw = ego_state(scene, 0.5 * k + late * 1e-6)
         for channel in ("LIDAR_TOP", *CAMERAS):
             sd = f"{token}-{channel}"
+            lag = CAMERA_LAG_US.get(channel, 0) if nuscenes_timing else 0
+            at_xy, at_yaw = ego_state(scene, 0.5 * k + (late + lag) * 1e-6)
             t["ego_pose"].append(
                 {
                     "token": f"pose-{sd}",
-                    "timestamp": stamp,
-                    "rotation": yaw_quat(yaw),
-                    "translation": [*xy, 0.0],
+                    "timestamp": stamp + lag,
+                    "rotation": yaw_quat(at_yaw),
+                    "translation": [*at_xy, 0.0],
                 }
             )
             cam = channel != "LIDAR_TOP"
@@ -176,7 +193,7 @@ def _write_scene(root: Path, t: dict, s: int, scene: str, count: int) -> None:
                     "sample_token": token,
                     "ego_pose_token": f"pose-{sd}",
                     "calibrated_sensor_token": f"calib-{channel}",
-                    "timestamp": stamp,
+                    "timestamp": stamp + lag,
                     "fileformat": "jpg" if cam else "pcd",
                     "is_key_frame": True,
                     "height": IMAGE_H if cam else 0,

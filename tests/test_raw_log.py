@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import torch
 
+from uad.data.batch import CAMERA_NAMES
 from uad.data.poses import interpolate_poses, matrix_quaternion, pose_matrices, yaw_quaternion
 from uad.data.raw_log import RawLogDataset, RawLogError, RawLogMissingError
 from uad.data.raw_log.export_town import export_town
@@ -55,16 +56,23 @@ def test_town_raw_log_reads_back_as_the_town(tmp_path, rig):
         assert not a["occupancy"].any() and len(a["gt_boxes_2d"]["boxes"]) == 0
 
 
-def test_nuscenes_fixture_raw_log_equals_data_nuscenes(nuscenes_root, tmp_path, capsys):
-    """Every keyframe of both splits: the derived keys agree, and the same ROIs give the same M."""
+@pytest.mark.parametrize("fixture", ["nuscenes_root", "nuscenes_timed_root"])
+def test_nuscenes_fixture_raw_log_equals_data_nuscenes(fixture, request, tmp_path):
+    """Every keyframe of both splits: the derived keys agree, and the same ROIs give the same M. With
+    nuScenes' timing (cameras 2-43 ms before the LIDAR_TOP sample, keyframes 0.45 / 0.55 s apart) the
+    log's keyframes.csv keeps the sample times: without it the keyframe would be CAM_FRONT's frame, 35 ms
+    early, and lidar2img would differ by 13 and gt_traj by 0.25 m."""
     from uad.data.nuscenes import NuScenesDataset
     from uad.data.raw_log.export_nuscenes import export_nuscenes
 
+    nuscenes_root = request.getfixturevalue(fixture)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         folders = export_nuscenes(nuscenes_root, "v1.0-mini", tmp_path)
     assert [f.name for f in folders] == ["scene-0061", "scene-0103", "scene-0553"]
     assert not (tmp_path / "scene-0103" / "can.csv").exists()  # no CAN bus: pose differences, as nuScenes
+    rows = (tmp_path / "scene-0061" / "keyframes.csv").read_text().splitlines()
+    assert rows[0] == "timestamp_us," + ",".join(CAMERA_NAMES) and len(rows) == 1 + 8
     labeler = PretextLabeler(GT2DBoxes(), bev_size=32)
     worst = dict.fromkeys(DERIVED, 0.0)
     splits = {"train": ["scene-0061", "scene-0553"], "val": ["scene-0103"]}
@@ -85,7 +93,7 @@ def test_nuscenes_fixture_raw_log_equals_data_nuscenes(nuscenes_root, tmp_path, 
             )
             assert torch.equal(mask, b["bev_mask"]), b["meta"]["token"]
     print(
-        "raw log vs data=nuscenes, max |difference| over 22 keyframes:",
+        f"raw log vs data=nuscenes ({fixture}), max |difference| over 22 keyframes:",
         {k: f"{v:.1e}" for k, v in worst.items()},
     )
     assert worst["images"] == 0.0 and worst["command"] == 0.0 and worst["gt_traj_mask"] == 0.0
@@ -212,6 +220,45 @@ def test_frame_without_a_match_names_camera_timestamp_and_tolerance(log):
     ):
         _open(log)
     assert len(RawLogDataset(log.parent, "val", image_size=SIZE, match_tolerance_s=0.1)) == 3
+
+
+def _keyframes_csv(log, rows, cameras: int = 6) -> None:
+    """keyframes.csv listing (keyframe time, each camera's frame time) rows for the first `cameras`
+    cameras of calibration.json."""
+    names = [c["name"] for c in json.loads((log / "calibration.json").read_text())["cameras"]][:cameras]
+    lines = [",".join(["timestamp_us", *names])] + [",".join(str(v) for v in r[: 1 + cameras]) for r in rows]
+    (log / "keyframes.csv").write_text("\n".join(lines) + "\n")
+
+
+def test_listed_keyframes_are_read_as_listed_and_bad_rows_are_named(log):
+    """keyframes.csv: its keyframes (not the reference camera's), its frames, trajectories that step by
+    them; a missing column, a frame the camera lacks and a keyframe outside the poses are named."""
+    stamps = sorted(int(p.stem) for p in (log / "cameras" / "CAM_FRONT").iterdir())
+    listed = [(t + 20_000, *([t] * 6)) for t in stamps[:2]]  # 20 ms after the frames, like nuScenes
+    _keyframes_csv(log, listed)
+    raw = _open(log)
+    assert len(raw) == 2 and raw.keyframes[0].times_us.tolist() == [t + 20_000 for t in stamps[:2]]
+    first, second = raw[0], raw[1]
+    assert first["meta"]["timestamp"] == (stamps[0] + 20_000) * 1e-6
+    assert first["gt_traj_mask"].tolist() == [1.0, 0, 0, 0, 0, 0]  # one listed keyframe after it
+    assert torch.allclose(first["gt_traj"][0], second["ego_motion"][0].inverse()[:2, 3], atol=1e-4)
+    _keyframes_csv(log, listed, cameras=5)
+    with pytest.raises(RawLogError, match=r"keyframes.csv: missing column\(s\) \['CAM_BACK_RIGHT'\]"):
+        _open(log)
+    back = (*listed[1][:4], listed[1][4] + 1, *listed[1][5:])  # CAM_BACK's frame 1 us off
+    _keyframes_csv(log, [listed[0], back])
+    with pytest.raises(
+        RawLogError,
+        match=rf"keyframes.csv: row 3: column 'CAM_BACK' names frame {stamps[1] + 1}, which "
+        r".*cameras/CAM_BACK does not have",
+    ):
+        _open(log)
+    _keyframes_csv(log, [(10**15, *listed[0][1:])])  # long after the last pose
+    with pytest.raises(
+        RawLogError,
+        match=r"keyframes.csv: row 2: keyframe timestamp_us 1000000000000000 lies outside the ego poses",
+    ):
+        _open(log)
 
 
 def test_camera_count_mismatch_with_the_calibration_is_named(log):

@@ -15,6 +15,7 @@ dataset:
   queue_length: 2           # frames per sample: current + history keyframes for the temporal BEV
   keyframe_interval_s: 0.5  # keyframe rate of the model (2 Hz); trajectories step by it too
   match_tolerance_s: 0.05   # a camera's frame must lie this close to each keyframe (else an error)
+                            # (a log with keyframes.csv, e.g. a nuScenes export, uses neither)
   can_max_gap_s: 0.5        # ego_status from the nearest can.csv row this close, else from pose differences
 labeler: ${labels}          # PretextLabeler; ROIs from detector=grounding_dino or cached (no GT boxes here)
 batch_size: 1               # per device

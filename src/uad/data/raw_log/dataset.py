@@ -4,7 +4,9 @@ Everything comes from the log itself: images and `lidar2img` from the frames and
 `ego_motion`, `gt_traj` (the planning-frame origin at 0.5 s steps after the keyframe, interpolated
 from the ego poses; masked past the last pose), `command` (UniAD rule on that trajectory) from the
 ego poses; `ego_status` from can.csv (the message nearest to the keyframe within `can_max_gap_s`) or
-else from pose differences over the keyframes, as nuScenes does. ROIs come from a real detector
+else from pose differences over the keyframes, as nuScenes does. A log with keyframes.csv (a nuScenes
+export) has its keyframes listed: the trajectory's points are the next keyframes' origins, as in
+`data=nuscenes`, so one keyframe read either way is one sample. ROIs come from a real detector
 (`detector=grounding_dino`, or `cached` after scripts/pseudo_labels.py); `gt2d` and `simulated` need
 ground truth a raw log does not have and are refused. The evaluation-only keys are present but empty
 (no occupancy, no road boundary, no boxes; `meta["ground_truth"] = False`): L2 is meaningful on a raw
@@ -27,7 +29,7 @@ from uad.data.ego_status import can_ego_status, pose_ego_status
 from uad.data.images import decode_rgb, lidar2img
 from uad.data.poses import rigid_inverse
 from uad.data.raw_log.errors import RawLogError, RawLogMissingError
-from uad.data.raw_log.keyframes import build_keyframes, ego_poses
+from uad.data.raw_log.keyframes import build_keyframes, ego_poses, future_times
 from uad.data.raw_log.reader import CALIBRATION, read_log
 from uad.geometry import command_from_trajectory
 
@@ -119,8 +121,8 @@ class RawLogDataset(torch.utils.data.Dataset):
         """Everything the ego poses (and CAN) give: ego_motion, ego_status, command, gt_traj (+ mask)."""
         log, keys = self.logs[log_id], self.keyframes[log_id]
         now = keys.lidar2global[k]
-        future_us = keys.times_us[k] + self.interval_us * np.arange(1, contract.NUM_FUTURE_STEPS + 1)
-        mask = (future_us <= log.pose_us[-1]).astype(np.float64)
+        future_us, valid = future_times(keys, k, contract.NUM_FUTURE_STEPS, self.interval_us, log.pose_us[-1])
+        mask = valid.astype(np.float64)
         future = ego_poses(log, future_us) @ log.plan2ego  # (T, 4, 4)
         traj = (rigid_inverse(now)[None] @ future[:, :, 3:])[:, :2, 0] * mask[:, None]
         traj_t, mask_t = torch.from_numpy(traj).float(), torch.from_numpy(mask).float()

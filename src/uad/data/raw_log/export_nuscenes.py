@@ -2,7 +2,9 @@
 bus `pose` messages, and none of the annotations or maps (needs the devkit, `[nuscenes]` extra).
 
 One log per scene, named after it. Frames are the six cameras' keyframe images (sweeps are left out:
-the model reads 2 Hz keyframes), copied byte for byte and named by their own timestamps. Ego poses are
+the model reads 2 Hz keyframes), copied byte for byte and named by their own timestamps; keyframes.csv
+keeps nuScenes' keyframes (the LIDAR_TOP sample times, which the cameras precede by up to ~45 ms) and
+each camera's frame of them, so `data=raw_log` gives the sample `data=nuscenes` gives. Ego poses are
 those of every LIDAR_TOP sample_data between the first and the last keyframe (20 Hz with sweeps) and
 of every exported camera frame, so each camera's pose at its own time is exact. The planning frame
 is LIDAR_TOP's calibration; CAN `pose` messages (vel, accel, rotation_rate, ego frame) within the
@@ -66,13 +68,16 @@ def _export_scene(nusc, root: Path, scene: dict, folder: Path, can) -> Path:
     ]
     writer.write_calibration(folder, cameras, calib[LIDAR]["translation"], calib[LIDAR]["rotation"])
     poses = {}  # timestamp -> ego_pose record (the first one seen at a timestamp)
-    for sample in samples:
-        for ch in CAMERA_NAMES:
+    frames = np.zeros((len(samples), len(CAMERA_NAMES)), dtype=np.int64)  # each keyframe's camera frames
+    for k, sample in enumerate(samples):
+        for n, ch in enumerate(CAMERA_NAMES):
             sd = nusc.get("sample_data", sample["data"][ch])
             if sd["calibrated_sensor_token"] != first[ch]["calibrated_sensor_token"]:
                 raise ValueError(f"nuScenes scene {scene['name']}: {ch} changes calibration mid-scene")
             writer.copy_frame(folder, ch, sd["timestamp"], root / sd["filename"])
             poses.setdefault(sd["timestamp"], nusc.get("ego_pose", sd["ego_pose_token"]))
+            frames[k, n] = sd["timestamp"]
+    writer.write_keyframes(folder, [s["timestamp"] for s in samples], list(CAMERA_NAMES), frames)
     end = samples[-1]["timestamp"]
     sd = first[LIDAR]
     while sd is not None and sd["timestamp"] <= end:

@@ -7,6 +7,9 @@ planning frame's pose at each keyframe and every camera's projection.
   at 2 Hz, like nuScenes keyframes, keeps every frame).
 - Every other camera contributes its frame nearest to the keyframe; one farther than `tolerance` is
   an error naming the camera, the keyframe timestamp and the tolerance.
+- A log with `keyframes.csv` lists its keyframes and each camera's frame of them instead (a nuScenes
+  export: the LIDAR_TOP sample times, which the cameras precede by up to ~45 ms); nothing is thinned
+  or matched, and the trajectory steps by the listed keyframes (`future_times`), as nuScenes' does.
 - Poses at any time are interpolated (`uad.data.poses.interpolate_poses`); as in nuScenes, each
   camera's projection goes through the ego pose at *its own* frame time (motion compensation), the
   planning frame through the pose at the keyframe time.
@@ -20,17 +23,29 @@ import numpy as np
 
 from uad.data.poses import interpolate_poses, rigid_inverse
 from uad.data.raw_log.errors import RawLogError
-from uad.data.raw_log.reader import POSES, RawLog
+from uad.data.raw_log.reader import KEYFRAMES, POSES, RawLog
 
 
 @dataclass
 class Keyframes:
-    times_us: np.ndarray  # [K] int64 (the reference camera's frame times)
+    times_us: np.ndarray  # [K] int64 (the reference camera's frame times, or keyframes.csv's)
     files: list[list]  # [K][N] matched frame files
     frame_us: np.ndarray  # [K, N] int64 matched frame times
     ego2global: np.ndarray  # [K, 4, 4] at the keyframe times
     lidar2global: np.ndarray  # [K, 4, 4] planning frame -> world
     cam_from_lidar: np.ndarray  # [K, N, 4, 4] current planning frame -> each camera at its frame time
+    listed: bool = False  # from keyframes.csv: the future steps are the next keyframes
+
+
+def future_times(keys: Keyframes, k: int, steps: int, interval_us: int, end_us: int):
+    """(times [steps] int64, valid [steps] bool) of keyframe k's future trajectory points: the next
+    listed keyframes (valid while the log has them), else every `interval_us` (valid up to `end_us`)."""
+    if keys.listed:
+        after = np.arange(k + 1, k + 1 + steps)
+        valid = after < len(keys.times_us)
+        return keys.times_us[np.minimum(after, len(keys.times_us) - 1)], valid
+    times = keys.times_us[k] + interval_us * np.arange(1, steps + 1)
+    return times, times <= end_us
 
 
 def select_keyframes(log: RawLog, interval_s: float, tolerance_s: float) -> np.ndarray:
@@ -85,9 +100,39 @@ def ego_poses(log: RawLog, times_us: np.ndarray) -> np.ndarray:
     )
 
 
+def listed_frames(log: RawLog) -> list:
+    """Per keyframe of keyframes.csv the files of its frames [K][N]; every listed frame must exist and
+    every keyframe lie in the ego-pose span."""
+    path = log.folder / KEYFRAMES
+    if len(log.keyframe_us) == 0:
+        raise RawLogError(f"raw log {path}: lists no keyframe")
+    outside = (log.keyframe_us < log.pose_us[0]) | (log.keyframe_us > log.pose_us[-1])
+    if outside.any():
+        r = int(np.flatnonzero(outside)[0])
+        raise RawLogError(
+            f"raw log {path}: row {r + 2}: keyframe timestamp_us {log.keyframe_us[r]} lies outside the ego "
+            f"poses of {POSES} [{log.pose_us[0]}, {log.pose_us[-1]}] us"
+        )
+    files = [[] for _ in log.keyframe_us]
+    for n, cam in enumerate(log.cameras):
+        index = {int(t): i for i, t in enumerate(log.frame_us[cam.name])}
+        for r, stamp in enumerate(log.keyframe_frames_us[:, n]):
+            if int(stamp) not in index:
+                raise RawLogError(
+                    f"raw log {path}: row {r + 2}: column {cam.name!r} names frame {stamp}, which "
+                    f"{log.folder / 'cameras' / cam.name} does not have"
+                )
+            files[r].append(log.frame_files[cam.name][index[int(stamp)]])
+    return files
+
+
 def build_keyframes(log: RawLog, interval_s: float = 0.5, tolerance_s: float = 0.05) -> Keyframes:
-    times = select_keyframes(log, interval_s, tolerance_s)
-    frame_us, files = match_frames(log, times, tolerance_s)
+    listed = log.keyframe_us is not None
+    if listed:
+        times, frame_us, files = log.keyframe_us, log.keyframe_frames_us, listed_frames(log)
+    else:
+        times = select_keyframes(log, interval_s, tolerance_s)
+        frame_us, files = match_frames(log, times, tolerance_s)
     ego2global = ego_poses(log, times)
     lidar2global = ego2global @ log.plan2ego
     k, n = frame_us.shape
@@ -96,4 +141,4 @@ def build_keyframes(log: RawLog, interval_s: float = 0.5, tolerance_s: float = 0
     cam_from_lidar = rigid_inverse(cam2global) @ lidar2global[:, None]
     if not np.isfinite(cam_from_lidar).all():
         raise RawLogError(f"raw log {log.folder}: non-finite camera projection (check calibration.json)")
-    return Keyframes(times, files, frame_us, ego2global, lidar2global, cam_from_lidar)
+    return Keyframes(times, files, frame_us, ego2global, lidar2global, cam_from_lidar, listed)

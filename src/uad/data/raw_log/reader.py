@@ -4,6 +4,8 @@
                                      the planning frame's pose in the ego frame
     <log>/ego_poses.csv              timestamp_us, x, y, z, qw, qx, qy, qz: ego -> world, any rate
     <log>/can.csv        (optional)  timestamp_us, vx, vy, vz, ax, ay, az, wx, wy, wz in the ego frame
+    <log>/keyframes.csv  (optional)  timestamp_us, then one column per camera: the keyframes the log
+                                     was recorded with and each camera's frame of them (nuScenes)
     <log>/cameras/<NAME>/<timestamp_us>.jpg|.png
 
 Nothing is interpolated or matched here (that is `keyframes.py`); this module only turns files into
@@ -22,6 +24,7 @@ from uad.data.poses import pose_matrices
 from uad.data.raw_log.errors import RawLogError, RawLogMissingError
 
 CALIBRATION, POSES, CAN, CAMERAS = "calibration.json", "ego_poses.csv", "can.csv", "cameras"
+KEYFRAMES = "keyframes.csv"
 POSE_COLUMNS = ("timestamp_us", "x", "y", "z", "qw", "qx", "qy", "qz")
 CAN_COLUMNS = ("timestamp_us", "vx", "vy", "vz", "ax", "ay", "az", "wx", "wy", "wz")
 CAMERA_FIELDS = ("name", "width", "height", "intrinsics", "translation", "rotation")
@@ -49,6 +52,8 @@ class RawLog:
     can: np.ndarray | None  # [C, 9]: velocity, acceleration, angular velocity (ego frame)
     frame_us: dict[str, np.ndarray]  # camera -> [F] int64, strictly increasing
     frame_files: dict[str, list[Path]]  # camera -> [F] files
+    keyframe_us: np.ndarray | None = None  # [K] int64 from keyframes.csv, None without it
+    keyframe_frames_us: np.ndarray | None = None  # [K, N] int64: each camera's frame of each keyframe
 
 
 def read_log(folder: str | Path) -> RawLog:
@@ -65,6 +70,11 @@ def read_log(folder: str | Path) -> RawLog:
         raise RawLogError(f"raw log {folder / POSES}: row {row + 2}: quaternion (qw, qx, qy, qz) is zero")
     can_us, can = read_table(folder / CAN, CAN_COLUMNS) if (folder / CAN).is_file() else (None, None)
     frame_us, frame_files = read_frames(folder, [c.name for c in cameras])
+    keyframe_us = keyframe_frames_us = None
+    if (folder / KEYFRAMES).is_file():
+        names = tuple(c.name for c in cameras)
+        keyframe_us, frames = read_table(folder / KEYFRAMES, ("timestamp_us", *names))
+        keyframe_frames_us = frames.astype(np.int64)  # exact: microseconds stay below 2**53
     return RawLog(
         folder.name,
         folder,
@@ -77,6 +87,8 @@ def read_log(folder: str | Path) -> RawLog:
         can,
         frame_us,
         frame_files,
+        keyframe_us,
+        keyframe_frames_us,
     )
 
 

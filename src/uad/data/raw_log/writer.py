@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from uad.data.raw_log.reader import CALIBRATION, CAMERAS, CAN, CAN_COLUMNS, POSE_COLUMNS, POSES
+from uad.data.raw_log.reader import CALIBRATION, CAMERAS, CAN, CAN_COLUMNS, KEYFRAMES, POSE_COLUMNS, POSES
 
 
 def camera_record(name: str, size_wh, intrinsic, translation, quaternion) -> dict:
@@ -40,9 +40,13 @@ def write_calibration(folder: Path, cameras: list[dict], plan_translation, plan_
 
 
 def _write_table(path: Path, columns: tuple[str, ...], stamps_us: np.ndarray, values: np.ndarray) -> None:
+    values = np.asarray(values)
+    cell = (
+        str if np.issubdtype(values.dtype, np.integer) else lambda v: repr(float(v))
+    )  # timestamps stay ints
     lines = [",".join(columns)]
-    for t, row in zip(np.asarray(stamps_us, dtype=np.int64), np.asarray(values, dtype=np.float64)):
-        lines.append(",".join([str(int(t)), *(repr(float(v)) for v in row)]))
+    for t, row in zip(np.asarray(stamps_us, dtype=np.int64), values):
+        lines.append(",".join([str(int(t)), *(cell(v) for v in row)]))
     path.write_text("\n".join(lines) + "\n")
 
 
@@ -55,6 +59,11 @@ def write_can(folder: Path, stamps_us, velocity, acceleration, angular_velocity)
     """can.csv: ego-frame velocity, acceleration and angular velocity at each timestamp."""
     values = np.concatenate([velocity, acceleration, angular_velocity], axis=1)
     _write_table(folder / CAN, CAN_COLUMNS, stamps_us, values)
+
+
+def write_keyframes(folder: Path, stamps_us, cameras: list[str], frames_us) -> None:
+    """keyframes.csv: each keyframe's time and, per camera, the timestamp of its frame [K, N]."""
+    _write_table(folder / KEYFRAMES, ("timestamp_us", *cameras), stamps_us, frames_us)
 
 
 def frame_path(folder: Path, camera: str, stamp_us: int, suffix: str) -> Path:
