@@ -1,5 +1,5 @@
 # Sector recall / precision of the pretext labels against visible GT objects:
-#   python scripts/label_quality.py [data=synthetic] [model=uad_synthetic] [split=val] [limit=40]
+#   python scripts/label_quality.py [data=synthetic] [model=uad_synthetic] [split=val] [limit=40] [misses=true]
 defaults:
   - _self_
   - data: synthetic
@@ -29,4 +29,6 @@ prompts: [vehicle, pedestrian, barrier]
 thresholds: [0.30, 0.35, 0.40]
 # a GT object counts as visible when one of its 2D boxes is visible by more than this fraction
 min_visible: 0.0
+# also break down why gt2d without the rule filter (perfect 2D boxes) misses sectors
+misses: false
 seed: 42  # the data config's shuffling seed reads it

@@ -367,9 +367,11 @@ def test_data_stats_prints_the_split_statistics():
 @pytest.mark.slow
 def test_label_quality_prints_the_table(tmp_path):
     """Used to fail at once: data=synthetic reads ${model.image_size}, which the config lacked."""
-    log = ok(run_script(["scripts/label_quality.py", "limit=2", f"hydra.run.dir={tmp_path}"], REPO))
+    args = ["scripts/label_quality.py", "limit=2", "misses=true", f"hydra.run.dir={tmp_path}"]
+    log = ok(run_script(args, REPO))
     assert "Label quality, val split, 2 samples, BEV 32x32" in log  # the model's grid (uad_synthetic)
     assert log.count("| gt2d |") == 2 and log.count("| simulated |") == 6
+    assert "Why gt2d without the rule filter misses" in log and "| between cell centres |" in log
 
 
 @pytest.mark.slow
