@@ -9,7 +9,7 @@ from uad.model.config import BackboneConfig
 
 def backbone(cache: int) -> Backbone:
     torch.manual_seed(0)
-    cfg = BackboneConfig(name="mobilenetv3_small_050", frozen_stages=2, trunk_cache=cache)
+    cfg = BackboneConfig(name="mobilenetv3_small_050", frozen_stages=4, trunk_cache=cache)
     return Backbone(cfg, 16).train()
 
 
@@ -35,7 +35,7 @@ def test_cache_keeps_at_most_its_capacity():
 
 
 def test_trunk_cache_needs_a_frozen_trunk():
-    with pytest.raises(ValueError, match="needs every stage frozen"):
-        BackboneConfig(name="mobilenetv3_small_050", frozen_stages=1, trunk_cache=10)
+    with pytest.raises(ValueError, match="leaves stages of mobilenetv3_small_050 trainable: set frozen_stages=4"):
+        Backbone(BackboneConfig(name="mobilenetv3_small_050", frozen_stages=2, trunk_cache=10), 16)
     with pytest.raises(ValueError, match="norm_eval=true"):
-        BackboneConfig(name="mobilenetv3_small_050", frozen_stages=2, norm_eval=False, trunk_cache=10)
+        BackboneConfig(name="mobilenetv3_small_050", frozen_stages=4, norm_eval=False, trunk_cache=10)

@@ -20,7 +20,7 @@ data:
       dir: ${paths.log_dir}/driven
 model:
   backbone:
-    frozen_stages: 2
+    frozen_stages: 4  # the whole trunk (Lite0's five stages); the FPN neck trains
     trunk_cache: 60000    # at most about 2.4 GB; the driving data hold about 30,000 distinct images
 trainer:
   max_steps: 2400

@@ -20,7 +20,7 @@ backbone:
   out_indices: [2, 3, 4] # timm feature levels fed to the FPN (strides 8, 16, 32)
   frozen_stages: -1   # -1: train all (random init); 1 = stem + stage 1 frozen (BEVFormer)
   norm_eval: true     # BatchNorm in eval mode while training (true with pretrained weights)
-  trunk_cache: 0      # images whose frozen-trunk features are kept in memory (0 = off; needs frozen_stages: 2)
+  trunk_cache: 0      # images whose frozen-trunk features are kept in memory (0 = off; needs frozen_stages: 4)
 encoder:
   layers: 1           # BEVFormer encoder layers
   heads: 4            # deformable-attention heads

@@ -74,6 +74,12 @@ class Backbone(nn.Module):
         self.output = nn.ModuleList(nn.Conv2d(channels, channels, 3, padding=1) for _ in in_channels)
         self._freeze_stages()
         self.trunk_cache = TrunkCache(cfg.trunk_cache) if cfg.trunk_cache else None
+        last = len(self.body.feature_info.info) - 1
+        if self.trunk_cache is not None and any(p.requires_grad for p in self.body.parameters()):
+            raise ValueError(
+                f"model.backbone.trunk_cache={cfg.trunk_cache} caches a fixed trunk, but frozen_stages="
+                f"{cfg.frozen_stages} leaves stages of {cfg.name} trainable: set frozen_stages={last}"
+            )
 
     def load_weights(self, path: Path) -> None:
         if not path.is_file():

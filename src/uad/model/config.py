@@ -31,7 +31,7 @@ class BackboneConfig:
     frozen_stages: int = 1  # stem + this many stages get no gradient (-1: train everything)
     norm_eval: bool = True  # keep BatchNorm in eval mode while training (BEVFormer)
     # images whose frozen-trunk features are kept in memory (0 = off); needs every stage frozen
-    # (frozen_stages >= number of feature levels - 1) and norm_eval (uad.model.trunk_cache)
+    # (frozen_stages >= the trunk's last stage, 4 for the EfficientNets) and norm_eval (uad.model.trunk_cache)
     trunk_cache: int = 0
 
     def __post_init__(self):
@@ -48,11 +48,10 @@ class BackboneConfig:
             raise ValueError(f"model.backbone.out_indices={self.out_indices} must be non-empty, >= 0")
         if self.frozen_stages < -1:
             raise ValueError(f"model.backbone.frozen_stages={self.frozen_stages} must be >= -1")
-        if self.trunk_cache and (self.frozen_stages < len(self.out_indices) - 1 or not self.norm_eval):
+        if self.trunk_cache and not self.norm_eval:
             raise ValueError(
-                f"model.backbone.trunk_cache={self.trunk_cache} caches a fixed trunk: it needs every stage "
-                f"frozen (frozen_stages >= {len(self.out_indices) - 1}, got {self.frozen_stages}) and "
-                f"norm_eval=true (got {self.norm_eval})"
+                f"model.backbone.trunk_cache={self.trunk_cache} caches a fixed trunk: it needs "
+                "norm_eval=true (BatchNorm statistics frozen) and every stage frozen"
             )
 
 
