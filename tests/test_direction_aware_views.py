@@ -7,7 +7,7 @@ import torch
 
 from uad.geometry import rotate_points
 from uad.model import UAD
-from uad.model.direction_aware import view_targets
+from uad.model.direction_aware import rotate_ego_status, rotate_features, view_targets
 from uad.model.example_batch import example_batch, toy_config
 
 
@@ -55,13 +55,13 @@ def test_views_start_after_the_warm_up_step():
     model = make(start_step=5).train()
     calls = []
     original = model.head
-    model.head = lambda *a, **k: calls.append(1) or original(*a, **k)
+    model.head = lambda *a, **k: calls.append(a[0].shape[0]) or original(*a, **k)
     out = model(b)
     calls.clear()
     _, terms = model.loss(b, out, step=4)
     assert calls == [] and float(terms["cons"]) == 0.0
     _, terms = model.loss(b, out, step=5)
-    assert len(calls) == 3 and float(terms["cons"]) > 0.0
+    assert calls == [3 * b["command"].shape[0]] and float(terms["cons"]) > 0.0  # the 3 views in one batch
 
 
 def test_original_weight_sets_the_share_of_view_zero():
@@ -114,3 +114,19 @@ def test_consistency_grad_decides_whether_the_original_plan_moves(grad):
     assert any(p.grad is not None and p.grad.abs().sum() > 0 for p in model.planner.parameters())
     with pytest.raises(ValueError, match="consistency_grad='original'"):
         make(consistency_grad="original")
+
+
+def test_batched_views_give_the_terms_of_one_head_call_per_view():
+    """The rotated views run through the head as one batch; each view's outputs are those of running
+    it alone (so batching is only a speed-up)."""
+    b = batch()
+    model = make().train()
+    torch.manual_seed(0)
+    out = model(b)
+    views = model._rotated_views(b, out, [90.0, 180.0, 270.0])
+    for r, view_out, targets in views:
+        ego = rotate_ego_status(b["ego_status"], r)
+        heading = out["traj"].new_full((b["command"].shape[0],), math.radians(r))
+        alone = model.head(rotate_features(out["bev"], r), targets["command"], ego, heading)
+        for key in ("traj", "objectness", "direction"):
+            torch.testing.assert_close(view_out[key], alone[key], rtol=1e-4, atol=1e-5)

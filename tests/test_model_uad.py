@@ -90,11 +90,14 @@ def test_augmentation_without_consistency(monkeypatch):
     monkeypatch.setattr(loss_module, "consistency_loss", lambda *a: calls.append(1))
     heads = []
     original = model.head
-    monkeypatch.setattr(model, "head", lambda *a, **k: heads.append(1) or original(*a, **k))
+    monkeypatch.setattr(model, "head", lambda *a, **k: heads.append(a[0].shape[0]) or original(*a, **k))
     b = batch(queue=1)
     out = model(b)
     _, terms = model.loss(b, out)
-    assert not calls and terms["cons"] == 0 and len(heads) == 1 + 3  # original view + 3 rotated views
+    n = b["command"].shape[0]
+    assert (
+        not calls and terms["cons"] == 0 and heads == [n, 3 * n]
+    )  # the original view, 3 rotated in one batch
     no_aug = make(augment={"rotations": []}).train()
     out = no_aug(b)
     _, terms = no_aug.loss(b, out)

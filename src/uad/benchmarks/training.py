@@ -4,6 +4,8 @@ One step = data wait (next batch from the loader, moved to the device) -> forwar
 and `model.loss`, the direction-aware views included) -> backward -> optimiser (gradient clipping as
 the trainer config asks, `optimizer.step`, `zero_grad`, the scheduler). This is the work of
 `UADLitModule.training_step` without Lightning's logging, so the shares say where a step's time goes.
+The loader is read epoch after epoch, so `warmup` may span a whole epoch and the timed steps then
+show a later epoch's cost (rendered samples from the disk cache, trunk features from the trunk cache).
 """
 
 from __future__ import annotations
@@ -16,6 +18,16 @@ from uad.benchmarks.timing import Clock, PeakMemory, autocast, summarize
 from uad.optim import param_groups
 
 PHASES = ("data_wait", "forward", "backward", "optimizer")
+
+
+def epochs(loader):
+    """The loader's batches, one epoch after another (the sampler's epoch set as Lightning does)."""
+    epoch = 0
+    while True:
+        if hasattr(loader.sampler, "set_epoch"):
+            loader.sampler.set_epoch(epoch)
+        yield from loader
+        epoch += 1
 
 
 def train_throughput(
@@ -34,17 +46,13 @@ def train_throughput(
         raise ValueError(f"iterations={steps} must be >= 1 and warmup={warmup} >= 0")
     datamodule.setup("fit")
     loader = datamodule.train_dataloader()
-    if len(loader) < steps + warmup:
-        raise ValueError(
-            f"the train loader has {len(loader)} batches, fewer than warmup + iterations = {warmup + steps}"
-        )
     with PeakMemory(device) as memory:
         model = build_model(model_cfg, device).train()
         lr = optimizer_fn.keywords.get("lr", 2e-4)
         optimizer = optimizer_fn(param_groups(model, lr, backbone_lr_mult))
         scheduler = scheduler_fn(optimizer, total_steps=steps + warmup) if scheduler_fn else None
         clock, times, samples = Clock(device), {p: [] for p in PHASES}, 0
-        batches = iter(loader)
+        batches = epochs(loader)
         for it in range(warmup + steps):
             clock.mark()
             batch = move_data_to_device(next(batches), device)

@@ -195,14 +195,8 @@ class UAD(nn.Module):
         if rotations and "bev" not in outputs:
             raise KeyError("outputs have no 'bev': call forward in training mode before loss with rotations")
         views = [(0.0, outputs, view_targets(batch, self.sectors, cfg.delta))]
-        for r in rotations:
-            tgt = view_targets(batch, self.sectors, cfg.delta, r, cfg.augment.command)
-            ego = rotate_ego_status(batch["ego_status"], r) if cfg.use_ego_status else None
-            heading = outputs["traj"].new_full((batch["command"].shape[0],), math.radians(r))
-            prior = outputs.get("prior_traj")
-            prior = None if prior is None else rotate_points(prior, math.radians(r))
-            out = self.head(rotate_features(outputs["bev"], r), tgt["command"], ego, heading, prior)
-            views.append((r, out, tgt))
+        if rotations:
+            views += self._rotated_views(batch, outputs, rotations)
         parts = {k: [] for k in TERMS}
         for _, out, tgt in views:
             if w.spat:
@@ -235,6 +229,26 @@ class UAD(nn.Module):
             terms["det"] = self._detection_loss(batch, outputs)
             total = total + cfg.detection_head.weight * terms["det"]
         return total, {k: v.detach() for k, v in terms.items()}
+
+    def _rotated_views(self, batch: dict, outputs: dict, rotations: list) -> list:
+        """[(r, outputs, targets)] of every rotated view, all views through the head in one batch
+        [R*B] (the same numbers as one call per view, at a fraction of the cost of small CPU calls)."""
+        cfg, b = self.config, batch["command"].shape[0]
+        targets = [view_targets(batch, self.sectors, cfg.delta, r, cfg.augment.command) for r in rotations]
+        bev = torch.cat([rotate_features(outputs["bev"], r) for r in rotations])  # (R*B, C, Hb, Wb)
+        ego = None
+        if cfg.use_ego_status:
+            ego = torch.cat([rotate_ego_status(batch["ego_status"], r) for r in rotations])  # (R*B, E)
+        heading = torch.cat([outputs["traj"].new_full((b,), math.radians(r)) for r in rotations])
+        prior = outputs.get("prior_traj")
+        if prior is not None:
+            prior = torch.cat([rotate_points(prior, math.radians(r)) for r in rotations])  # (R*B, T, 2)
+        command = torch.cat([t["command"] for t in targets])
+        out = self.head(bev, command, ego, heading, prior)
+        return [
+            (r, {k: v[i * b : (i + 1) * b] for k, v in out.items()}, targets[i])
+            for i, r in enumerate(rotations)
+        ]
 
     def _dreaming_loss(self, out: dict) -> torch.Tensor:
         d = self.config.decoder
