@@ -2,9 +2,10 @@
 # python train.py experiment=driving      (the closed-loop driving recipe; docs/closed_loop.md)
 # The full method of experiment=synthetic (all five losses, the direction-aware views, the diamond
 # inputs) trained on the clean train split plus recovery drives: the expert driven through the
-# controller with disturbances, each tick labelled with its plan from the actual state. The ImageNet
-# trunk is frozen and its features cached (the FPN neck and everything after it train), rendered
-# samples are cached on disk, so later epochs cost the model's step alone.
+# controller with disturbances, each tick labelled with its plan from the actual state. Sized for
+# learning per CPU-minute: the ST-P3 rig (the paper's CARLA setting: front, front-left, front-right,
+# back), the ImageNet trunk frozen with its features cached (the FPN neck and everything after it
+# train), rendered samples cached on disk, no evaluation rasters on training samples.
 defaults:
   - synthetic
 
@@ -14,6 +15,7 @@ data:
     cache_dir: ${paths.log_dir}/cache/synthetic
     scene_cache: 256
     raster_splits: [val, test] # no training step reads occupancy or the road boundary
+    rig: stp3
     recovery:
       episodes: 48
       length: 150.0
@@ -23,5 +25,5 @@ model:
     frozen_stages: 4  # the whole trunk (Lite0's five stages); the FPN neck trains
     trunk_cache: 60000    # at most about 2.4 GB; the driving data hold about 30,000 distinct images
 trainer:
-  max_steps: 2400
+  max_steps: 3000
   max_time: "00:01:00:00"

@@ -34,10 +34,10 @@ def _interval(name: str, value) -> tuple[float, float]:
 
 @dataclass
 class DisturbanceConfig:
-    gap: tuple = (1.5, 4.0)  # s of clean driving before each episode (uniform)
-    weights: dict = field(default_factory=lambda: {"steer": 0.5, "speed": 0.25, "stop": 0.25})
-    steer: tuple = (0.05, 0.25)  # |steer offset| (steer units, +-1 = full lock), sign at random
-    steer_time: tuple = (0.4, 1.2)  # s
+    gap: tuple = (1.0, 3.0)  # s of clean driving before each episode (uniform)
+    weights: dict = field(default_factory=lambda: {"steer": 0.6, "speed": 0.2, "stop": 0.2})
+    steer: tuple = (0.1, 0.35)  # |steer offset| (steer units, +-1 = full lock), sign at random
+    steer_time: tuple = (0.5, 1.5)  # s
     throttle: tuple = (0.4, 0.8)  # throttle held in a `speed` episode that speeds up
     brake: tuple = (0.1, 0.35)  # brake held in a `speed` episode that slows down
     speed_time: tuple = (0.5, 2.0)  # s
