@@ -44,6 +44,7 @@ reuse:
   enabled: false
   index_dir: ${paths.log_dir}/run_index   # one <fingerprint>.json per finished run
   same_code: false                        # true: the twin must also come from the same git commit
+  same_machine: true                      # the twin must come from this CPU model (runs differ across CPUs)
 # ratio of the backbone's learning rate to the rest (BEVFormer / UniAD: 0.1)
 backbone_lr_mult: 0.1
 # open-loop metric protocols computed during validation and evaluation

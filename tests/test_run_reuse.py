@@ -70,6 +70,11 @@ def test_record_find_and_adopt_a_twin(tmp_path):
     (index / "k1.json").write_text(json.dumps(record))
     assert run_reuse.find_twin(index, "k1", same_code=True) is None
     assert run_reuse.find_twin(index, "k1") == source.resolve()
+    # same_machine (the default): a twin trained on another CPU model is not reused
+    assert record["cpu"]
+    (index / "k1.json").write_text(json.dumps({**record, "cpu": "another CPU"}))
+    assert run_reuse.find_twin(index, "k1") is None
+    assert run_reuse.find_twin(index, "k1", same_machine=False) == source.resolve()
     (source / "metrics.json").unlink()
     assert run_reuse.find_twin(index, "k1") is None
 

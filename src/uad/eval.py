@@ -17,9 +17,10 @@ from lightning.pytorch.utilities import rank_zero_info
 from omegaconf import DictConfig, OmegaConf
 
 from uad import CONFIG_DIR
+from uad import run_record as record
 from uad.checkpoint import config_differences, load_checkpoint, resolve_ckpt_path
 from uad.lit import UADLitModule
-from uad.open_loop import run_evaluation, write_report
+from uad.open_loop import MODEL_ROW, run_evaluation, write_report
 
 
 def evaluate(cfg: DictConfig) -> tuple[dict, dict]:
@@ -48,6 +49,15 @@ def evaluate(cfg: DictConfig) -> tuple[dict, dict]:
         objectness_curves=lit.objectness_curves.get(stage),
     )
     rank_zero_info(f"\n{markdown}")
+    if trainer.is_global_zero:
+        record.write_record(
+            cfg.paths.output_dir,
+            "eval",
+            evaluation.rows[MODEL_ROW],
+            seed=int(cfg.seed),
+            checkpoint=str(ckpt_path),
+            split=cfg.split,
+        )
     objects = {
         "cfg": cfg,
         "model": lit,

@@ -15,7 +15,9 @@ equals a config without it, and a field added to the code later with a default d
 fingerprint of old runs); so is the dataset node, against its `_target_` class's constructor
 defaults (`data.dataset.rig: nuscenes` spelt out equals a config from before the key existed). The
 seed is part of it: each seed is its own run. Code is not: a twin trained at another git commit is
-reused unless `reuse.same_code=true`; both commits are recorded in `reused.json`.
+reused unless `reuse.same_code=true`; both commits are recorded in `reused.json`. The machine is: by
+default (`reuse.same_machine=true`) only a run on the same CPU model is a twin, since training is not
+bit-reproducible across CPUs.
 
 Index: `<reuse.index_dir>/<fingerprint>.json` (default `${paths.log_dir}/run_index`), written when a run
 has finished its evaluation; an entry whose run directory no longer holds metrics.json is ignored.
@@ -131,8 +133,14 @@ def is_launching_process() -> bool:
     return int(os.environ.get("LOCAL_RANK", "0")) == 0 and int(os.environ.get("NODE_RANK", "0")) == 0
 
 
-def find_twin(index_dir: str | Path, key: str, same_code: bool = False) -> Path | None:
-    """The run directory of a finished run with fingerprint `key`, or None."""
+def find_twin(
+    index_dir: str | Path, key: str, same_code: bool = False, same_machine: bool = True
+) -> Path | None:
+    """The run directory of a finished run with fingerprint `key`, or None. With `same_machine` only a
+    run on this CPU model is a twin (training is not bit-reproducible across CPUs; an index entry
+    that names no CPU is from another machine)."""
+    from uad.run_record import cpu_model
+
     entry = Path(index_dir) / f"{key}.json"
     records = [json.loads(entry.read_text())] if entry.is_file() else _recomputed(index_dir, key)
     for record in records:
@@ -140,6 +148,8 @@ def find_twin(index_dir: str | Path, key: str, same_code: bool = False) -> Path 
         if not (run_dir / "metrics.json").is_file():
             continue  # stale: the run was moved or deleted
         if same_code and record.get("commit") != git_commit():
+            continue
+        if same_machine and record.get("cpu") != cpu_model():
             continue
         return run_dir
     return None
@@ -169,7 +179,15 @@ def record_run(index_dir: str | Path, key: str, run_dir: str | Path) -> None:
     """Register a finished run (after its metrics.json is written); atomic, the newest run wins."""
     index_dir, run_dir = Path(index_dir), Path(run_dir).resolve()
     index_dir.mkdir(parents=True, exist_ok=True)
-    record = {"fingerprint": key, "run_dir": str(run_dir), "commit": git_commit(), "finished": time.time()}
+    from uad.run_record import cpu_model
+
+    record = {
+        "fingerprint": key,
+        "run_dir": str(run_dir),
+        "commit": git_commit(),
+        "cpu": cpu_model(),
+        "finished": time.time(),
+    }
     (run_dir / "run_key.json").write_text(json.dumps(record, indent=2))
     tmp = index_dir / f".{key}.{os.getpid()}.tmp"
     tmp.write_text(json.dumps(record, indent=2))

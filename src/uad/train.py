@@ -10,6 +10,7 @@ whose resolved config and seed equal a finished run's takes that run's results i
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import hydra
@@ -19,6 +20,7 @@ from lightning.pytorch.utilities import rank_zero_info, rank_zero_only
 from omegaconf import DictConfig, OmegaConf, open_dict
 
 from uad import CONFIG_DIR, ddp_hydra, run_reuse
+from uad import run_record as record
 from uad.checkpoint import config_differences, load_checkpoint, resolve_ckpt_path, run_dir_of
 from uad.instantiate import instantiate_callbacks, instantiate_loggers
 from uad.lit import UADLitModule
@@ -26,6 +28,7 @@ from uad.open_loop import MODEL_ROW, Evaluation, run_evaluation, write_report
 
 
 def train(cfg: DictConfig) -> tuple[dict, dict]:
+    started = time.time()
     ddp_hydra.install()
     ddp_env = ddp_hydra.ddp_env_snapshot()
     L.seed_everything(cfg.seed, workers=True)
@@ -39,7 +42,10 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
     key = None
     if reuse.get("enabled") and run_reuse.is_launching_process():
         key = run_reuse.fingerprint(cfg, output_dir)
-        twin = None if ckpt_path else run_reuse.find_twin(reuse.index_dir, key, reuse.get("same_code", False))
+        twin = None
+        if not ckpt_path:
+            same = (reuse.get("same_code", False), reuse.get("same_machine", True))
+            twin = run_reuse.find_twin(reuse.index_dir, key, *same)
         if twin is not None:
             return _reuse(cfg, twin, output_dir, key)
 
@@ -88,6 +94,8 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
             objects.update(rows=rows, evaluation=evaluation, evaluated_ckpt=best)
             if key is not None:
                 run_reuse.record_run(reuse.index_dir, key, output_dir)
+        if trainer.is_global_zero:
+            _write_train_record(cfg, output_dir, trainer, datamodule, metrics, started)
         if cfg.get("closed_loop") and trainer.is_global_zero:
             from uad.closed_loop.app import closed_loop_after_fit
 
@@ -98,6 +106,28 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
         _finish_wandb(loggers)
         ddp_hydra.end_job(ddp_env)
     return metrics, objects
+
+
+def _write_train_record(cfg, output_dir: Path, trainer, datamodule, metrics: dict, started: float) -> None:
+    """record.json (uad.run_record): seed, budget, fingerprint, the drive rounds the run read, metrics."""
+    train_data = datamodule.dataset("train")
+    record.write_record(
+        output_dir,
+        "train",
+        metrics,
+        seed=int(cfg.seed),
+        run_name=cfg.run_name,
+        budget={
+            "max_steps": int(cfg.trainer.max_steps),
+            "steps": int(trainer.global_step),
+            "batch_size": int(cfg.data.batch_size),
+            "wall_s": round(time.time() - started, 1),
+        },
+        fingerprint=run_reuse.fingerprint(cfg, output_dir),
+        init_from=cfg.get("init_from"),
+        train_samples=len(train_data),
+        drive_rounds=list(getattr(train_data, "round_paths", [])),
+    )
 
 
 def _reuse(cfg: DictConfig, twin: Path, output_dir: Path, key: str) -> tuple[dict, dict]:

@@ -14,6 +14,7 @@ from pathlib import Path
 import torch
 from omegaconf import DictConfig, OmegaConf
 
+from uad import run_record as record
 from uad.checkpoint import resolve_ckpt_path, run_dir_of
 from uad.closed_loop.agents import agent_names, build_agents, fit_inputs
 from uad.closed_loop.evaluate import evaluate_agents
@@ -75,6 +76,16 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
         + ")"
     )
     markdown = write_summary(out, summaries, results, titles, header)
+    record.write_record(
+        out,
+        "closed_loop",
+        summaries,
+        seed=int(cfg.seed),
+        checkpoint=ckpt,
+        routes=cfg.routes,
+        route_set=OmegaConf.to_container(cfg.route_sets[cfg.routes], resolve=True),
+        sim=OmegaConf.to_container(cfg.sim, resolve=True),
+    )
     log("\n" + markdown)
     for name, s in summaries.items():
         log(f"benchmark {name}: {benchmark_line(s)}")
