@@ -392,3 +392,20 @@ def test_driven_share_draws_the_rounds_that_often():
     assert UADDataModule(dataset=lambda **k: Kinds()).train_weights(Kinds()) is None
     with pytest.raises(ValueError, match="driven_share must be in"):
         UADDataModule(dataset=lambda **k: Kinds(), driven_share=1.5)
+
+
+@pytest.mark.slow
+def test_the_agents_trunk_cache_changes_no_plan(tmp_path):
+    """The UAD agent keeps the last ticks' trunk features (a history frame is the previous tick's
+    current frame): the drive is the one without the cache, at about half the trunk's cost."""
+    from train_helpers import tiny_checkpoint
+    from uad.closed_loop.agents import UADAgent
+
+    agent = UADAgent(tiny_checkpoint(tmp_path / "tiny.ckpt"))
+    spec = build_route_set(RouteSetConfig(town_seed=4004, count=1, length=60.0, min_turns=0))[0]
+    cached = run_route(agent, spec, ClosedLoopConfig())
+    hits = agent.model.backbone.trunk_cache.hits
+    agent.model.backbone.trunk_cache = None
+    plain = run_route(agent, spec, ClosedLoopConfig())
+    assert cached.ticks == plain.ticks and cached.score == plain.score
+    assert hits >= 6 * (len(cached.ticks) - 1)  # every tick after the first finds its history frame

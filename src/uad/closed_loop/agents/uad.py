@@ -18,6 +18,7 @@ from omegaconf import OmegaConf
 from uad.checkpoint import load_checkpoint, resolve_ckpt_path, run_dir_of
 from uad.closed_loop.agents.base import Agent
 from uad.data.batch import MODEL_INPUT_KEYS, model_inputs
+from uad.model.trunk_cache import TrunkCache
 
 
 def training_data_value(ckpt_path: str, key: str, default):
@@ -27,6 +28,9 @@ def training_data_value(ckpt_path: str, key: str, default):
         return default
     value = OmegaConf.select(OmegaConf.load(config), f"data.dataset.{key}")
     return default if value is None else value
+
+
+AGENT_TRUNK_CACHE = 64  # images: a few ticks of any rig's cameras
 
 
 class UADAgent(Agent):
@@ -43,7 +47,6 @@ class UADAgent(Agent):
             raise KeyError(
                 f"checkpoint {ckpt_path} has no hyper_parameters.model (not a uad checkpoint?)"
             ) from err
-        # a driven route never shows an image twice: no trunk cache (uad.model.trunk_cache) while driving
         model_cfg = {**model_cfg, "backbone": {**model_cfg.get("backbone", {}), "trunk_cache": 0}}
         self.model = UAD.from_dict(model_cfg).eval()
         state = {k[len("model.") :]: v for k, v in checkpoint["state_dict"].items() if k.startswith("model.")}
@@ -61,6 +64,9 @@ class UADAgent(Agent):
         self.queue_length = int(training_data_value(ckpt_path, "queue_length", queue_length))
         rig = training_data_value(ckpt_path, "rig", "nuscenes")
         self.rig = OmegaConf.to_container(rig) if OmegaConf.is_config(rig) else rig
+        # a history frame is the previous tick's current frame: in eval mode any trunk is a fixed
+        # function, so a cache of the last ticks' images (uad.model.trunk_cache) saves its second pass
+        self.model.backbone.trunk_cache = TrunkCache(AGENT_TRUNK_CACHE)
         self.ckpt_path = str(Path(ckpt_path))
         self.title = title or self.title
 
