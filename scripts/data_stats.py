@@ -13,6 +13,11 @@ often the closed-loop route command (next manoeuvre within 10 m) agrees with the
 `--recovery N` (train split) adds N recovery drives (`data.dataset.recovery`, recorded once into
 `--driven-dir`) and `--driven <round files>` aggregation rounds, and prints how far the samples of each
 source lie from the lane centre, their heading error and how many stand still with a plan that sets off.
+
+`--command-grid` adds how often the route command agrees with the UniAD command for each look-ahead d
+and end margin e of `uad.closed_loop.command` (and for look-aheads proportional to the expert's
+speed): the sweep docs/closed_loop.md quotes (`--split train --command-grid`), with the agreement per
+command at the default look-ahead.
 """
 
 from __future__ import annotations
@@ -23,11 +28,15 @@ from collections import Counter
 import numpy as np
 
 from uad.classes import CLASSES
-from uad.closed_loop.command import scene_future_commands, scene_route_commands
+from uad.closed_loop.command import LOOKAHEAD, command_agreement, scene_future_commands, scene_route_commands
 from uad.closed_loop.situations import DEPARTURE, departure
 from uad.data.synthetic import SyntheticTownDataset
 from uad.data.synthetic.driven import lane_offsets
 from uad.geometry import COMMAND_NAMES
+
+GRID_LOOKAHEADS = (0.0, 10.0, 20.0, 30.0)  # m
+GRID_END_MARGINS = (0.0, 2.0, 4.0, 6.0, 8.0, 10.0)  # m
+GRID_LOOKAHEAD_TIMES = (1.0, 1.5, 2.0)  # s x the expert's speed, at end margin 0
 
 
 def split_statistics(dataset: SyntheticTownDataset) -> dict:
@@ -100,6 +109,43 @@ def to_markdown(stats: dict, split: str) -> str:
     return "\n".join(lines)
 
 
+def command_grid(dataset: SyntheticTownDataset) -> dict:
+    """Route-command agreement with the UniAD command over the split's keyframes: {"grid": {(d, e):
+    ...}, "per_speed": {(t, 0): ...}} as `command_agreement` gives them."""
+    scenes = [dataset.scene(i) for i in range(dataset.num_scenes)]
+    return {
+        "grid": command_agreement(scenes, GRID_LOOKAHEADS, GRID_END_MARGINS),
+        "per_speed": command_agreement(scenes, GRID_LOOKAHEAD_TIMES, (0.0,), per_speed=True),
+    }
+
+
+def command_grid_markdown(grid: dict, split: str, samples: int) -> str:
+    """The d x e grid of overall agreement, then per command (and their mean, which weighs the rare
+    turns as much as STRAIGHT) at the default look-ahead and at the speed-proportional ones."""
+    lines = [
+        f"## route command = UniAD command, look-ahead d x end margin e (split `{split}`, {samples} samples)",
+        "",
+        "| d \\ e | " + " | ".join(f"{e:g} m" for e in GRID_END_MARGINS) + " |",
+        "|---|" + "---:|" * len(GRID_END_MARGINS),
+    ]
+    for d in GRID_LOOKAHEADS:
+        cells = " | ".join(f"{100 * grid['grid'][(d, e)][0]:.1f} %" for e in GRID_END_MARGINS)
+        lines.append(f"| {d:g} m | {cells} |")
+    lines += [
+        "",
+        "| look-ahead | end margin | agreement | " + " | ".join(COMMAND_NAMES) + " | mean of the three |",
+        "|---|---:|---:|" + "---:|" * (len(COMMAND_NAMES) + 1),
+    ]
+    rows = [(f"{LOOKAHEAD:g} m", e, grid["grid"][(LOOKAHEAD, e)]) for e in GRID_END_MARGINS]
+    rows += [(f"{t:g} s x speed", 0.0, grid["per_speed"][(t, 0.0)]) for t in GRID_LOOKAHEAD_TIMES]
+    for name, e, (agree, per) in rows:
+        cells = " | ".join(f"{100 * per[k]:.1f} %" for k in range(len(COMMAND_NAMES)))
+        lines.append(
+            f"| {name} | {e:g} m | {100 * agree:.1f} % | {cells} | {100 * np.nanmean(list(per.values())):.1f} % |"
+        )
+    return "\n".join(lines)
+
+
 def offset_statistics(dataset: SyntheticTownDataset) -> dict:
     """Per source (clean, recovery, aggregation): samples, |lateral offset| from the lane centre and
     |heading error| (mean, 90th percentile, max), standing still (< 0.5 m/s) and standing with a
@@ -167,6 +213,9 @@ def main(argv=None) -> None:
     parser.add_argument("--recovery", type=int, default=0, help="recovery drives added to the train split")
     parser.add_argument("--driven-dir", default="logs/driven", help="where recovery rounds are kept")
     parser.add_argument("--driven", nargs="*", default=[], help="drive round files added to the train split")
+    parser.add_argument(
+        "--command-grid", action="store_true", help="route-command agreement per look-ahead and end margin"
+    )
     args = parser.parse_args(argv)
     kwargs = {}
     if args.scenes is not None:
@@ -186,6 +235,8 @@ def main(argv=None) -> None:
         print(offsets_markdown(offset_statistics(dataset)) + "\n")
         dataset.driven_index = []
     print(to_markdown(split_statistics(dataset), args.split))
+    if args.command_grid:
+        print("\n" + command_grid_markdown(command_grid(dataset), args.split, len(dataset)))
 
 
 if __name__ == "__main__":

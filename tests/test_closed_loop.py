@@ -2,11 +2,13 @@
 the route command (DESIGN.md §11)."""
 
 import math
+import re
 
 import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
+from train_helpers import REPO, run_script
 from uad import CONFIG_DIR
 from uad.closed_loop import (
     PENALTIES,
@@ -25,7 +27,7 @@ from uad.closed_loop.controller import planned_speed
 from uad.closed_loop.routes import RouteSetConfig
 from uad.closed_loop.score import Infraction
 from uad.closed_loop.situations import departs, extrapolate
-from uad.data.synthetic.targets import to_frame
+from uad.closed_loop.tracking import track_reference
 from uad.geometry import LEFT, RIGHT, STRAIGHT
 
 
@@ -97,47 +99,28 @@ def test_bicycle_model_limits_steering_acceleration_and_never_reverses():
         VehicleConfig(max_steer=2.0)
 
 
-def reference(t, stop=False):
-    """A time-parametrised reference: 4 -> 9 m/s in 5 s along +y, a left arc of radius 15 m, then
-    west; with `stop` it brakes at 2.5 m/s^2 from t = 10 s to a standstill."""
-    t = np.asarray(t, dtype=np.float64)
-    v0, v1, ta = 4.0, 9.0, 5.0
-    s = np.where(t < ta, v0 * t + 0.5 * (v1 - v0) / ta * t**2, v0 * ta + 0.5 * (v1 - v0) * ta + v1 * (t - ta))
-    if stop:
-        tt = np.clip(t - 10.0, 0.0, v1 / 2.5)
-        s = np.where(t > 10.0, v0 * ta + 0.5 * (v1 - v0) * ta + v1 * 5.0 + v1 * tt - 1.25 * tt**2, s)
-    radius, straight = 15.0, 30.0
-    u = np.clip((s - straight) / radius, 0.0, math.pi / 2)
-    x = np.where(s < straight, 0.0, -radius + radius * np.cos(u)) - np.maximum(
-        s - straight - radius * math.pi / 2, 0
-    )
-    y = np.where(s < straight, s, straight + radius * np.sin(u))
-    return np.stack([x, y], -1)
-
-
 @pytest.mark.parametrize("stop", [False, True])
 def test_controller_tracks_a_trajectory_on_the_bicycle_model(stop):
     """Plans of 6 x 0.5 s from a reference, replanned at 2 Hz, controlled at 10 Hz: the car stays
     within 0.6 m of the path (pure pursuit cuts a 15 m arc at 9 m/s a little) and within 1.0 m of
     where the reference is at each time, and a stop plan stops it within 0.5 m and holds it."""
-    model, controller = BicycleModel(), TrajectoryController()
-    state = model.state_at_origin(0.0, 0.0, math.pi / 2, 4.0)
-    path = reference(np.arange(0.0, 30.0, 0.01), stop)
-    cross, error = [], []
-    for i in range(250):
-        t, pose = i * 0.1, model.origin_pose(state)
-        if i % 5 == 0:
-            plan, origin, t_plan = reference(t + 0.5 * np.arange(1, 7), stop), np.array(pose[:2]), t
-        control = controller.step(to_frame(plan, pose), state.speed, 0.1, t - t_plan, to_frame(origin, pose))
-        state = model.step(state, control, 0.1)
-        position = np.array(model.origin_pose(state)[:2])
-        cross.append(np.linalg.norm(path - position, axis=1).min())
-        error.append(np.linalg.norm(position - reference(t + 0.1, stop)))
-    assert max(cross) < 0.6 and max(error) < 1.0
+    result = track_reference(stop)
+    assert result["cross_track"] < 0.6 and result["position"] < 1.0
     if stop:
-        assert state.speed == 0.0 and error[-1] < 0.5
+        assert result["final_speed"] == 0.0 and result["final_position"] < 0.5
     else:
-        assert state.speed == pytest.approx(9.0, abs=0.1) and error[-1] < 0.1
+        assert result["final_speed"] == pytest.approx(9.0, abs=0.1) and result["final_position"] < 0.1
+
+
+@pytest.mark.slow
+def test_controller_tracking_script_prints_what_the_test_bounds():
+    """docs/closed_loop.md quotes this script's table: it prints `track_reference`'s figures."""
+    result = run_script(["scripts/controller_tracking.py"], REPO)
+    assert result.returncode == 0, result.stderr[-3000:]
+    for stop, label in ((False, "speed-up and left arc"), (True, "same, then a stop")):
+        r = track_reference(stop)
+        row = f"| {label} | {r['cross_track']:.2f} | {r['position']:.2f} | {r['final_position']:.2f} | {r['final_speed']:.2f} |"
+        assert row in result.stdout, result.stdout
 
 
 def test_controller_brakes_on_a_stop_plan_and_steers_towards_the_plan():
@@ -176,6 +159,23 @@ def test_route_command_announces_the_next_manoeuvre_within_the_lookahead():
     assert route_command(turns, 155.0, lookahead=10.0) == STRAIGHT  # a straight junction
     assert route_command(turns, 245.0, lookahead=10.0) == RIGHT
     assert route_command(turns, 300.0, lookahead=10.0) == STRAIGHT
+
+
+@pytest.mark.slow
+def test_data_stats_command_grid_is_the_sweep_of_the_default_command():
+    """`data_stats.py --command-grid` (the sweep docs/closed_loop.md quotes): its d = 10 m, e = 0 cell
+    and per-command row are the split table's route-command row, and it has the speed-proportional rows."""
+    result = run_script(["scripts/data_stats.py", "--split", "val", "--scenes", "1", "--command-grid"], REPO)
+    assert result.returncode == 0, result.stderr[-3000:]
+    out = result.stdout
+    agree, per = re.search(r"\| route command = UniAD command \| ([\d.]+) % \((.*)\) \|", out).groups()
+    grid_row = re.search(r"^\| 10 m \| (.*) \|$", out, re.M).group(1).split(" | ")
+    assert len(grid_row) == 6 and grid_row[0] == f"{agree} %"
+    detail = re.search(r"^\| 10 m \| 0 m \| (.*) \|$", out, re.M).group(1).split(" | ")
+    assert detail[0] == f"{agree} %" and per == ", ".join(
+        f"{name} {cell}" for name, cell in zip(("right", "left", "straight"), detail[1:4])
+    )
+    assert "| 1.5 s x speed | 0 m |" in out
 
 
 def test_departure_from_ego_state_extrapolation():

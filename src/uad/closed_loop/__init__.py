@@ -1,8 +1,9 @@
 """Closed loop (DESIGN.md §11): the synthetic town as a simulator, and a leaderboard-style driving score.
 
 Town-independent parts (a CARLA agent reuses them): `vehicle` (kinematic bicycle), `controller`
-(plan -> steer / throttle / brake), `score` (leaderboard-1.0 route completion, penalties, driving
-score), `agents` (the one agent interface: the batch in, a plan out; expert, baselines, UAD).
+(plan -> steer / throttle / brake), `tracking` (how closely the controller follows a reference plan),
+`score` (leaderboard-1.0 route completion, penalties, driving score), `agents` (the one agent
+interface: the batch in, a plan out; expert, baselines, UAD).
 
 Town parts: `world` (a stepping simulator built from the town's pieces, actors reacting to the ego),
 `walkers` (pedestrians that wait for the ego), `passable` (no lane blocked for good), `tracker`

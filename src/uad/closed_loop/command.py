@@ -9,7 +9,8 @@ everywhere: 0 RIGHT, 1 LEFT, 2 STRAIGHT.
 
 Open-loop samples derive the command from the expert's future instead (UniAD rule: x at the last valid
 step, +-2 m). `command_agreement` measures how often the two agree on simulated scenes, which is how
-the default look-ahead was chosen (docs/closed_loop.md has the sweep).
+the default look-ahead was chosen (`scripts/data_stats.py --command-grid` prints the sweep that
+docs/closed_loop.md quotes).
 """
 
 from __future__ import annotations
@@ -61,16 +62,25 @@ def scene_future_commands(scene) -> np.ndarray:
     return command_from_trajectory(traj, mask).numpy()
 
 
-def command_agreement(scenes: list, lookaheads, end_margins) -> dict:
+def command_agreement(scenes: list, lookaheads, end_margins, per_speed: bool = False) -> dict:
     """{(lookahead, end_margin): (share of keyframes where route and future command agree, per
-    future-command share {0,1,2})} over the keyframes of the given open-loop scenes."""
+    future-command share {0,1,2})} over the keyframes of the given open-loop scenes. With `per_speed`
+    a look-ahead is in seconds: at each keyframe it is that times the expert's speed there (metres),
+    the variant the fixed default was weighed against (docs/closed_loop.md)."""
     future = np.concatenate([scene_future_commands(sc) for sc in scenes])
     s_all = [arc_positions(sc.route, sc.ego_xy)[sc.keyframe_steps] for sc in scenes]
+    speeds = [
+        sc.ego_status["speed"][sc.keyframe_steps] if per_speed else np.ones(len(s))
+        for sc, s in zip(scenes, s_all)
+    ]
     out = {}
     for d in lookaheads:
         for e in end_margins:
             route = np.concatenate(
-                [[route_command(sc.route.turns, float(v), d, e) for v in s] for sc, s in zip(scenes, s_all)]
+                [
+                    [route_command(sc.route.turns, float(v), d * float(u), e) for v, u in zip(s, speed)]
+                    for sc, s, speed in zip(scenes, s_all, speeds)
+                ]
             )
             per = {
                 c: float((route[future == c] == c).mean()) if (future == c).any() else float("nan")
