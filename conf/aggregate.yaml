@@ -1,6 +1,6 @@
 # On-policy aggregation with the town's expert (docs/closed_loop.md, uad.closed_loop.aggregation):
-#   python scripts/aggregate.py [experiment=driving] [aggregation.rounds=2] [init_ckpt=<run dir or ckpt>]
-# Round 0 fits `experiment` (or starts from init_ckpt); each round drives the latest checkpoint on
+#   python scripts/aggregate.py [recipe=driving] [aggregation.rounds=2] [init_ckpt=<run dir or ckpt>]
+# Round 0 fits `recipe` (or starts from init_ckpt); each round drives the latest checkpoint on
 # training-town routes with the expert as teacher, adds the labelled ticks and fine-tunes; the val
 # route set is driven after every round. Writes <run dir>/aggregation.{md,json}, rounds/, round_<r>/.
 defaults:
@@ -10,8 +10,8 @@ defaults:
   - optional local: default
 
 task_name: aggregate
-experiment: driving         # the training recipe of every fit (conf/experiment/)
-run_name: ${experiment}
+recipe: driving             # the experiment (conf/experiment/) every fit trains
+run_name: ${recipe}
 train_overrides: []         # more train.py overrides of every fit
 finetune_overrides:         # added to the rounds' fine-tuning fits
   - optimizer.lr=1.0e-3

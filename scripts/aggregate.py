@@ -1,6 +1,6 @@
 """On-policy aggregation (DAgger) with the town's expert as teacher:
 
-    python scripts/aggregate.py [experiment=driving] [aggregation.rounds=2] [init_ckpt=<run dir>]
+    python scripts/aggregate.py [recipe=driving] [aggregation.rounds=2] [init_ckpt=<run dir>]
 
 A thin command line over `uad.closed_loop.app.run_aggregation_config` (config: conf/aggregate.yaml).
 """

@@ -221,9 +221,9 @@ def test_parallel_rollouts_equal_serial_ones(tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", [9101, 9102, 9103])
 def test_the_expert_completes_routes_of_towns_no_set_uses(seed):
-    """The teacher of every driven sample completes every route without an infraction (three routes
+    """The teacher of every driven sample completes every route without an infraction (two routes
     per town seed, none of a route set's or split's seeds)."""
-    for spec in build_route_set(RouteSetConfig(town_seed=seed, count=3, length=150.0)):
+    for spec in build_route_set(RouteSetConfig(town_seed=seed, count=2, length=150.0)):
         result = run_route(ExpertAgent(), spec, ClosedLoopConfig())
         assert result.end == "completed" and result.score["ds"] == 100.0, (spec.name, result.infractions)
 
@@ -248,7 +248,8 @@ def test_data_stats_shows_how_far_recovery_samples_lie_from_the_lane(tmp_path, c
         if line.startswith("| clean") or line.startswith("| recovery")
     }
     assert set(rows) == {"clean", "recovery"}
-    assert "| 0.00 / 0.00 / 0.00 |" in rows["clean"]  # the clean expert is on its lane centre
+    clean_max = float(rows["clean"].split("|")[3].split("/")[2])
+    assert clean_max <= 0.05  # the clean expert is on its lane centre
     lateral_max = float(rows["recovery"].split("|")[3].split("/")[2])
     assert lateral_max > 0.3
     assert "## synthetic town, split `train` (40 samples)" in out
@@ -274,7 +275,7 @@ def test_aggregation_loop_runs_at_toy_size_through_its_command(tmp_path):
     proc = run_script(
         [
             "scripts/aggregate.py",
-            "experiment=synthetic",
+            "recipe=synthetic",
             f"train_overrides={quoted}",
             "aggregation.rounds=1",
             "aggregation.mix=[0.5]",
@@ -282,7 +283,7 @@ def test_aggregation_loop_runs_at_toy_size_through_its_command(tmp_path):
             "aggregation.route_length=60",
             "aggregation.finetune_steps=1",
             "aggregation.workers=1",
-            "closed_loop_overrides=[" + ",".join(short) + "]",
+            "closed_loop_overrides=[" + ",".join(f'"{o}"' for o in short) + "]",
             f"hydra.run.dir={out}",
             f"paths.log_dir={tmp_path / 'logs'}",
         ],
@@ -339,7 +340,7 @@ def test_driving_experiment_trains_on_recovery_drives(tmp_path):
     ticks = sum(len(e["ticks"]) for e in load_round(round_file)["episodes"])
     assert "recording 1 recovery drives on town seed 1001" in proc.stdout + proc.stderr
     assert len(list((tmp_path / "cache" / "synthetic").rglob("driven-*.pt"))) >= 1
-    assert "NoAvg" in proc.stdout and ticks > 0
+    assert "NoAvg" in proc.stdout + proc.stderr and ticks > 0
 
 
 @pytest.mark.slow

@@ -16,14 +16,20 @@ data:
     scene_cache: 256
     raster_splits: [val, test] # no training step reads occupancy or the road boundary
     rig: stp3
-    recovery:
+    recovery: # uad.closed_loop.recovery.RecoveryConfig (disturbance: +data.dataset.recovery.disturbance.*)
       episodes: 48
+      town_seed: 1001
+      first_index: 1000
       length: 150.0
+      min_turns: 1
+      share: 1.0
+      seed: 0
+      workers: 2
       dir: ${paths.log_dir}/driven
 model:
   backbone:
     frozen_stages: 4  # the whole trunk (Lite0's five stages); the FPN neck trains
     trunk_cache: 60000    # at most about 2.4 GB; the driving data hold about 30,000 distinct images
 trainer:
-  max_steps: 3000
+  max_steps: 2200
   max_time: "00:01:00:00"

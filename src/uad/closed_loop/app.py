@@ -130,7 +130,7 @@ def run_aggregation_config(cfg: DictConfig, log=print) -> list[dict]:
     from uad.closed_loop.aggregation import AggregationConfig, run_aggregation
 
     config = AggregationConfig(**OmegaConf.to_container(cfg.aggregation, resolve=True))
-    overrides = [f"experiment={cfg.experiment}", *cfg.train_overrides]
+    overrides = [f"experiment={cfg.recipe}", *cfg.train_overrides]
     closed = list(cfg.closed_loop_overrides)
 
     def score(ckpt, out_dir):
