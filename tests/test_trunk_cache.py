@@ -35,7 +35,9 @@ def test_cache_keeps_at_most_its_capacity():
 
 
 def test_trunk_cache_needs_a_frozen_trunk():
-    with pytest.raises(ValueError, match="leaves stages of mobilenetv3_small_050 trainable: set frozen_stages=4"):
+    with pytest.raises(
+        ValueError, match="leaves stages of mobilenetv3_small_050 trainable: set frozen_stages=4"
+    ):
         Backbone(BackboneConfig(name="mobilenetv3_small_050", frozen_stages=2, trunk_cache=10), 16)
     with pytest.raises(ValueError, match="norm_eval=true"):
         BackboneConfig(name="mobilenetv3_small_050", frozen_stages=4, norm_eval=False, trunk_cache=10)
