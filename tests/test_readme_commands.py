@@ -30,7 +30,7 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `python scripts/data_stats.py --split val` | test_data_stats_prints_the_split_statistics |
 | `python scripts/label_quality.py` | test_label_quality_prints_the_table |
 | `python scripts/baseline_budget.py` | test_baseline_budget_prints_the_table |
-| `python scripts/closed_loop.py ckpt_path=<run dir or ckpt> [agent=<agent or list>]` | tests/test_closed_loop_app.py::test_script_config_writes_table_route_json_and_animation |
+| `python scripts/closed_loop.py ckpt_path=<run dir or ckpt> [agent=<agent or list>]` | test_closed_loop_drives_a_toy_run_dir, tests/test_closed_loop_app.py::test_script_config_writes_table_route_json_and_animation |
 | `python train.py experiment=driving` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
 | `python scripts/aggregate.py [recipe=driving] [init_ckpt=<run dir>]` | tests/test_driven_data.py::test_aggregation_loop_runs_at_toy_size_through_its_command |
 | `python scripts/data_stats.py --split train --recovery 48` | tests/test_driven_data.py::test_data_stats_shows_how_far_recovery_samples_lie_from_the_lane |
@@ -39,7 +39,8 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `scripts/carla_town05.sh <ckpt or run dir> short` | tests/test_carla_parts.py::test_town05_script_checks_its_setup_and_builds_the_leaderboard_command, tests/test_carla_agent.py::test_the_leaderboard_loads_the_agent_file_by_path |
 
 `test_every_readme_command_has_a_test` fails when the README lists a command this table does not
-name, or when the table names a test that does not exist.
+name, when the table names a test that does not exist, or when none of a row's tests (with the
+fixtures it asks for) names the command's script.
 """
 
 from __future__ import annotations
@@ -109,12 +110,34 @@ def test_every_readme_command_has_a_test():
     untested = [c for c in commands if c not in table]
     assert not untested, f"README commands without a test in {Path(__file__).name}'s table: {untested}"
     for command, tests in table.items():
-        for name in tests:
-            path, _, func = name.rpartition("::")
-            if path:
-                assert f"def {func}(" in (REPO / path).read_text(), f"{command}: {name} does not exist"
-            else:
-                assert callable(globals().get(name)), f"{command}: {name} is not a test of this module"
+        sources = [_test_source(name, command) for name in tests]
+        script = _script_of(command)
+        assert any(script in src for src in sources), f"{command}: none of {tests} runs {script}"
+
+
+def _script_of(command: str) -> str:
+    """What a test that runs `command` must name: the script's file name, or make's target."""
+    if command.startswith("make "):
+        return f'"{command.split()[1]}"'
+    return next(Path(tok).name for tok in command.split() if tok.endswith((".py", ".sh")))
+
+
+def _test_source(name: str, command: str) -> str:
+    """The source of a test (this module's or `path::func`) and of the fixtures of its arguments that are
+    defined in the same file or in conftest.py."""
+    import ast
+
+    path, _, func = name.rpartition("::")
+    file = REPO / path if path else Path(__file__)
+    text = file.read_text()
+    defs = {}  # function name -> its source text
+    for source in ((REPO / "tests" / "conftest.py").read_text(), text):
+        for node in ast.parse(source).body:
+            if isinstance(node, ast.FunctionDef):
+                defs[node.name] = (node, ast.get_source_segment(source, node))
+    assert func in defs and f"def {func}(" in text, f"{command}: {name} does not exist"
+    node, source = defs[func]
+    return "\n".join([source, *(defs[a.arg][1] for a in node.args.args if a.arg in defs)])
 
 
 def make_dry_run(*args: str) -> str:
@@ -157,6 +180,35 @@ def test_train_synthetic_trains_evaluates_and_prints_tables(synthetic_run):
     noavg = log.split("### NoAvg", 1)[1]
     row = next(ln for ln in noavg.splitlines() if ln.startswith(f"| {MODEL_ROW} |"))
     assert row.split("|")[5].strip() == f"{ours['noavg/l2_avg']:.2f}", row  # the "L2 (m) Avg" cell
+
+
+@pytest.mark.slow
+def test_closed_loop_drives_a_toy_run_dir(synthetic_run, tmp_path):
+    """`python scripts/closed_loop.py ckpt_path=<run dir>`: the run's checkpoint and config drive a short
+    route beside a baseline; the summary, the route files and the run record are written."""
+    _, run_dir, _ = synthetic_run
+    out = tmp_path / "cl"
+    short = ["routes=smoke", "route_sets.smoke.count=1", "route_sets.smoke.length=60", "animate=false"]
+    short += ["sim.score.timeout_per_metre=0.1", "baselines_fit.num_scenes=1"]
+    proc = run_script(
+        [
+            "scripts/closed_loop.py",
+            f"ckpt_path={run_dir}",
+            "agent=[uad,constant_velocity]",
+            *short,
+            f"hydra.run.dir={out}",
+        ],
+        REPO,
+    )
+    log = ok(proc)
+    table = (out / "closed_loop" / "summary.md").read_text()
+    assert "| UAD (ours) |" in table and "| Constant velocity |" in table, table
+    summary = json.loads((out / "closed_loop" / "summary.json").read_text())
+    assert set(summary) == {"uad", "constant_velocity"} and 0.0 <= summary["uad"]["ds"] <= 100.0
+    (route,) = (out / "closed_loop" / "uad").glob("*.json")
+    assert json.loads(route.read_text())["ticks"], "the checkpoint planned no tick"
+    record = json.loads((out / "closed_loop" / "record.json").read_text())
+    assert record["kind"] == "closed_loop" and str(run_dir) in log
 
 
 @pytest.mark.slow
