@@ -11,8 +11,8 @@ from uad.closed_loop.compare import compare_recipes, route_values, seed_means
 ROUTES = ("r-0", "r-1", "r-2")
 
 
-def write_run(path, scores):
-    folder = path / "closed_loop" / "uad"
+def write_run(path, scores, agent="uad"):
+    folder = path / "closed_loop" / agent
     folder.mkdir(parents=True)
     for route, ds in zip(ROUTES, scores):
         (folder / f"{route}.json").write_text(
@@ -49,6 +49,20 @@ def test_script_prints_the_table(recipes):
         "| ds | 22.00 / 19.00 | 20.50 ± 2.12 | 20.00 / 15.00 | 17.50 ± 3.54 | +3.00 [+2.00, +4.00] | +2.00, +4.00 |"
         in out.stdout
     )
+
+
+def test_script_compares_another_agent_of_the_b_runs(recipes, tmp_path):
+    """--agent-b: the checkpoint against a baseline driven in the same runs (same seeds, same data)."""
+    a, _ = recipes
+    b = [
+        write_run(tmp_path / f"mlp{k}", s, "ego_state_mlp") for k, s in enumerate([(10, 20, 30), (5, 15, 25)])
+    ]
+    args = ["--a", *map(str, a), "--b", *map(str, b), "--agent-b", "ego_state_mlp", "--metrics", "ds"]
+    out = run_script(["scripts/closed_loop_compare.py", *args], REPO)
+    assert out.returncode == 0, out.stderr
+    assert "| +3.00 [+2.00, +4.00] | +2.00, +4.00 |" in out.stdout
+    out = run_script(["scripts/closed_loop_compare.py", *args[:-4], "--metrics", "ds"], REPO)
+    assert out.returncode != 0 and "no route JSON of agent 'uad'" in out.stderr
 
 
 def test_errors_name_the_run_the_metric_and_the_seed_count(recipes, tmp_path):
