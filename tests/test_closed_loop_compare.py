@@ -93,5 +93,8 @@ def test_a_run_record_reads_like_the_route_jsons(recipes, tmp_path):
     run.mkdir(parents=True)
     (run / "summary.json").write_text(record.read_text())
     assert list(route_values(run.parent)[1]) == list(values)
+    run_record = tmp_path / "run_record.json"  # what uad.run_record writes for a closed-loop run
+    run_record.write_text(json.dumps({"kind": "closed_loop", "metrics": json.loads(record.read_text())}))
+    assert list(route_values(run_record)[1]) == list(values)
     with pytest.raises(KeyError, match="no per_route of agent 'expert'"):
         route_values(record, agent="expert")

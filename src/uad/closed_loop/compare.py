@@ -52,6 +52,8 @@ def route_values(
 
 def _summary_values(path: Path, metric: str, agent: str) -> tuple[np.ndarray, np.ndarray]:
     data = json.loads(path.read_text())
+    if data.get("kind") == "closed_loop":  # a run record (uad.run_record): the summaries are its metrics
+        data = data.get("metrics", {})
     per_route = data.get(agent, {}).get("per_route")
     if not per_route:
         raise KeyError(f"closed-loop compare: {path} has no per_route of agent {agent!r}")
