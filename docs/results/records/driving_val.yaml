@@ -4,6 +4,9 @@ rows:
   - name: "UAD, experiment=driving (2200 steps), seed 1"
     record: docs/results/records/closed_loop/driving_2200_seed1_val_uad.json
     agent: uad
+  - name: "UAD, experiment=driving trainer.max_steps=4400, seed 1"
+    record: docs/results/records/closed_loop/driving_4400_seed1_val_uad.json
+    agent: uad
   - name: "Ego-state MLP, fitted on that run's training data"
     record: docs/results/records/closed_loop/driving_2200_seed1_val_same_data_baselines.json
     agent: ego_state_mlp
