@@ -1,8 +1,14 @@
 # The driving recipe on the validation routes (routes=val, town seed 6006, 10 x 250 m), seed 1.
 # python scripts/closed_loop_records.py docs/results/records/driving_val.yaml
 rows:
+  - name: "Expert (privileged)"
+    record: docs/results/records/closed_loop/val_expert_mean_trajectory.json
+    agent: expert
   - name: "UAD, experiment=driving (2200 steps), seed 1"
     record: docs/results/records/closed_loop/driving_2200_seed1_val_uad.json
+    agent: uad
+  - name: "the same checkpoint, sim.controller.stop_speed=0.1"
+    record: docs/results/records/closed_loop/driving_2200_seed1_val_uad_stop_speed_0_1.json
     agent: uad
   - name: "UAD, experiment=driving trainer.max_steps=4400, seed 1"
     record: docs/results/records/closed_loop/driving_4400_seed1_val_uad.json
@@ -16,3 +22,6 @@ rows:
   - name: "Constant velocity"
     record: docs/results/records/closed_loop/val_constant_velocity.json
     agent: constant_velocity
+  - name: "Mean trajectory"
+    record: docs/results/records/closed_loop/val_expert_mean_trajectory.json
+    agent: mean_trajectory
