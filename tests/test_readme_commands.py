@@ -34,6 +34,7 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `python train.py experiment=driving` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
 | `python scripts/aggregate.py [recipe=driving] [init_ckpt=<run dir>]` | tests/test_driven_data.py::test_aggregation_loop_runs_at_toy_size_through_its_command |
 | `python scripts/data_stats.py --split train --recovery 48` | tests/test_driven_data.py::test_data_stats_shows_how_far_recovery_samples_lie_from_the_lane |
+| `python scripts/closed_loop_records.py docs/results/records/<table>.yaml` | tests/test_closed_loop_records.py::test_there_are_manifests_and_the_command_prints_them |
 | `python scripts/closed_loop_compare.py --a <run dirs, seeds 1..n> --b <run dirs, same seeds>` | tests/test_closed_loop_compare.py::test_script_prints_the_table |
 | `python scripts/carla_collect.py out=/data/carla_logs [town=Town05 episodes=10]` | test_carla_collect_prints_its_config_and_names_a_missing_server, tests/test_carla_collect.py::test_callback_readings_become_a_raw_log_the_data_source_reads |
 | `scripts/carla_town05.sh <ckpt or run dir> short` | tests/test_carla_parts.py::test_town05_script_checks_its_setup_and_builds_the_leaderboard_command, tests/test_carla_agent.py::test_the_leaderboard_loads_the_agent_file_by_path |
