@@ -219,7 +219,8 @@ def test_tiny_losses_sweep_end_to_end(tmp_path):
     sweep = tmp_path / "multirun"
     args = ["train.py", "-m", "ablation=losses", "experiment=synthetic", "+rows/losses=imi,all", "seed=1"]
     logs = f"paths.log_dir={tmp_path / 'logs'}"  # run reuse looks only at this test's runs
-    proc = run_script([*args, *TINY, *SMALLER, logs, f"hydra.sweep.dir={sweep}"], cwd=REPO)
+    # two training jobs in a row: a loaded 2-core machine needs more than run_script's 10 minutes
+    proc = run_script([*args, *TINY, *SMALLER, logs, f"hydra.sweep.dir={sweep}"], cwd=REPO, timeout=1500)
     assert proc.returncode == 0, proc.stderr[-3000:]
     rows = [yaml.safe_load((sweep / n / ".hydra" / "overrides.yaml").read_text())[0] for n in ("0", "1")]
     assert rows == ["+rows/losses=imi", "+rows/losses=all"]

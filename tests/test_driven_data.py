@@ -132,7 +132,7 @@ def test_replay_rebuilds_the_drive_and_the_label_is_the_experts_plan_from_the_di
 def test_recovery_samples_render_like_clean_ones_and_the_clean_splits_are_unchanged(tmp_path):
     """The train split gains the recovery ticks after its clean samples; a driven sample is a full
     sample whose label, command and status are the recorded ones; val, test and the clean train
-    samples are bit-identical to the commit before driven data existed (golden digests)."""
+    samples are bit-identical to those of a dataset without driven data."""
     rec = recovery(tmp_path)
     train = SyntheticTownDataset("train", image_size=SIZE, num_scenes={"train": 2}, recovery=rec)
     data = load_round(RecoveryConfig(**rec).path())
@@ -146,11 +146,14 @@ def test_recovery_samples_render_like_clean_ones_and_the_clean_splits_are_unchan
     assert int(sample["command"]) == ticks[5]["command"]
     np.testing.assert_allclose(sample["ego_status"].numpy(), ticks[5]["status"], atol=1e-6)
     assert sample["meta"]["token"].startswith("driven-")
-    # golden digests of the commit before driven data (7b4c1ef): same images, labels and rasters
-    assert digest(clean) == "e1fc407df64aae7c"
+    # the clean samples are those of a dataset without driven data: same images, labels and rasters.
+    # (Golden digests of the commit before driven data held on one install and not on a fresh one: the
+    # rendering's bytes follow the installed numpy / Pillow builds, so the test compares within one.)
+    plain = SyntheticTownDataset("train", image_size=SIZE, num_scenes={"train": 2})
+    assert len(plain) == 80 and digest(clean) == digest(plain[45])
     val = SyntheticTownDataset("val", image_size=SIZE, num_scenes={"val": 2}, recovery=rec)
-    assert len(val) == 80
-    assert digest(val[0]) == "e16e074bb3f92782" and digest(val[77]) == "be3944dcaf635b31"
+    val_plain = SyntheticTownDataset("val", image_size=SIZE, num_scenes={"val": 2})
+    assert len(val) == 80 and all(digest(val[i]) == digest(val_plain[i]) for i in (0, 77))
 
 
 @pytest.mark.slow
