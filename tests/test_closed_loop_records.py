@@ -20,7 +20,9 @@ def quoted_docs() -> str:
 def test_the_docs_quote_each_manifest_as_the_command_prints_it(manifest):
     name = manifest.relative_to(REPO).as_posix()
     block = f"<!-- records: {name} -->\n{script['render'](manifest)}\n"
-    assert block in quoted_docs(), f"no doc quotes {name} as `python scripts/closed_loop_records.py {name}` prints it"
+    assert block in quoted_docs(), (
+        f"no doc quotes {name} as `python scripts/closed_loop_records.py {name}` prints it"
+    )
 
 
 def test_there_are_manifests_and_the_command_prints_them():
