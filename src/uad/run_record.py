@@ -22,18 +22,10 @@ from pathlib import Path
 
 import torch
 
+from uad.benchmarks.machine import cpu_model
+
 RECORD = "record.json"
 KINDS = ("train", "eval", "closed_loop")
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def machine() -> dict:
