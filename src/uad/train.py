@@ -95,7 +95,7 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
             if key is not None:
                 run_reuse.record_run(reuse.index_dir, key, output_dir)
         if trainer.is_global_zero:
-            _write_train_record(cfg, output_dir, trainer, datamodule, metrics, started)
+            _write_train_record(cfg, output_dir, trainer, datamodule, metrics, started, key)
         if cfg.get("closed_loop") and trainer.is_global_zero:
             from uad.closed_loop.app import closed_loop_after_fit
 
@@ -108,7 +108,9 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
     return metrics, objects
 
 
-def _write_train_record(cfg, output_dir: Path, trainer, datamodule, metrics: dict, started: float) -> None:
+def _write_train_record(
+    cfg, output_dir: Path, trainer, datamodule, metrics: dict, started: float, key: str | None
+) -> None:
     """record.json (uad.run_record): seed, budget, fingerprint, the drive rounds the run read, metrics."""
     train_data = datamodule.dataset("train")
     record.write_record(
@@ -123,7 +125,7 @@ def _write_train_record(cfg, output_dir: Path, trainer, datamodule, metrics: dic
             "batch_size": int(cfg.data.batch_size),
             "wall_s": round(time.time() - started, 1),
         },
-        fingerprint=run_reuse.fingerprint(cfg, output_dir),
+        fingerprint=key or run_reuse.fingerprint(cfg, output_dir),  # the reuse key, when reuse made one
         init_from=cfg.get("init_from"),
         train_samples=len(train_data),
         drive_rounds=list(getattr(train_data, "round_paths", [])),
