@@ -183,13 +183,18 @@ def test_same_input_baseline_pairs_every_model_input_setting():
             name = same_input_baseline(cfg.non_camera_inputs())
             assert name == expected[cfg.input_setting()]
             assert set(BASELINES[name].reads) == set(cfg.non_camera_inputs())
+    cfg = UADConfig(use_ego_status=True, use_target_point=True)
+    assert same_input_baseline(cfg.non_camera_inputs()) == "target_point_mlp"
     assert same_input_baseline(("command", "ego_motion")) == "ego_motion_mlp"  # order does not matter
     with pytest.raises(ValueError, match=r"no learned baseline reads exactly \['command'\]"):
         same_input_baseline(("command",))
 
 
 def test_baseline_option_values():
-    assert baseline_names(True) == tuple(BASELINES) and baseline_names(False) == () == baseline_names([])
+    # `true`: every baseline the source can feed; the target-point MLP only where it has the key
+    assert baseline_names(True) == tuple(n for n in BASELINES if n != "target_point_mlp")
+    assert baseline_names(True, ("ego_motion", "target_point")) == tuple(BASELINES)
+    assert baseline_names(False) == () == baseline_names([])
     assert baseline_names(["ego_state_mlp"]) == ("ego_state_mlp",) == baseline_names("ego_state_mlp")
     with pytest.raises(ValueError, match=r"unknown baseline\(s\) \['ego_mlp'\]"):
         baseline_names(["mean_trajectory", "ego_mlp"])

@@ -24,7 +24,12 @@ from uad.carla.base_agent import AutonomousAgent  # noqa: E402
 from uad.carla.sensor_rig import lidar2img  # noqa: E402
 from uad.carla.uad_agent import UADLeaderboardAgent, get_entry_point  # noqa: E402
 from uad.closed_loop.agents import Agent  # noqa: E402
-from uad.data.batch import MODEL_INPUT_KEYS, SAMPLE_SPEC, denormalize_images  # noqa: E402
+from uad.data.batch import (  # noqa: E402
+    MODEL_INPUT_KEYS,
+    OPTIONAL_INPUT_KEYS,
+    SAMPLE_SPEC,
+    denormalize_images,
+)
 from uad.data.raw_log import RawLogDataset  # noqa: E402
 from uad.data.raw_log.reader import read_log  # noqa: E402
 
@@ -127,7 +132,7 @@ def test_batch_satisfies_the_contract_and_lidar2img_is_carlas_camera(ckpt):
     batch = agent.last_batch
     q, n, (h, w) = agent.planner.queue_length, len(agent.rig.cameras), agent.planner.image_size
     dims = {"Q": q, "N": n, "H": h, "W": w}
-    assert sorted(batch) == sorted(MODEL_INPUT_KEYS)
+    assert sorted(batch) == sorted(set(MODEL_INPUT_KEYS) - set(OPTIONAL_INPUT_KEYS))
     for key, value in batch.items():
         dtype, shape = SAMPLE_SPEC[key]
         assert value.dtype == dtype, key

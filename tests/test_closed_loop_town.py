@@ -18,6 +18,7 @@ from uad.closed_loop.world import TownWorld
 from uad.data.batch import MODEL_INPUT_KEYS
 from uad.data.synthetic import SyntheticTownDataset
 from uad.data.synthetic.simulation import simulate_scene
+from uad.data.synthetic.target_point import route_target
 from uad.data.synthetic.targets import to_frame
 
 
@@ -55,7 +56,7 @@ def test_world_replays_the_open_loop_scene_and_senses_what_the_dataset_renders()
     seed, index = 2002, 1
     scene = simulate_scene(seed, index)
     world = TownWorld(seed, index, reactive=False)
-    dataset = SyntheticTownDataset("val", image_size=(64, 112), num_scenes={"val": 2})
+    dataset = SyntheticTownDataset("val", image_size=(64, 112), num_scenes={"val": 2}, target_point=20.0)
     observer = Observer((64, 112), queue_length=2)
     for step in range(scene.keyframe_steps[2] + 1):
         if step in scene.keyframe_steps:
@@ -64,10 +65,17 @@ def test_world_replays_the_open_loop_scene_and_senses_what_the_dataset_renders()
             np.testing.assert_allclose(xy, scene.actor_xy[k], atol=1e-9)
             np.testing.assert_allclose(world.ego_pose[:2], scene.ego_xy[step], atol=1e-9)
             observer.record(world)
-            batch = observer.batch(ego_status(world.ego_speed, world.ego_accel, world.ego_yaw_rate), 2)
+            target = route_target(world.route, world.tracker.s, world.ego_pose, 20.0)
+            batch = observer.batch(
+                ego_status(world.ego_speed, world.ego_accel, world.ego_yaw_rate), 2, target
+            )
         world.step_as_expert()
     sample = dataset[index * 40 + 2]
     assert set(batch) == set(MODEL_INPUT_KEYS)
+    # the route's target point: the closed loop's tracker and the dataset's search find the same
+    # arc length (both 0.5 m path points); on the route, the point lies 20 m of arc ahead
+    torch.testing.assert_close(batch["target_point"][0], sample["target_point"], atol=1e-4, rtol=0)
+    assert 19.0 < float(sample["target_point"].norm()) <= 20.5
     assert torch.equal(batch["images"][0], sample["images"])
     assert torch.equal(batch["lidar2img"][0], sample["lidar2img"])
     torch.testing.assert_close(batch["ego_motion"][0], sample["ego_motion"], atol=1e-5, rtol=0)

@@ -22,6 +22,7 @@ from uad.closed_loop.vehicle import Control
 from uad.closed_loop.world import TownWorld
 from uad.data.synthetic import SyntheticTownDataset
 from uad.data.synthetic.driven import load_round, replay, save_round
+from uad.data.synthetic.target_point import route_target, scene_target
 
 SIZE = (64, 112)
 
@@ -36,11 +37,12 @@ class WatchedRecording(DriveRecording):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.seen = []
+        self.seen, self.route_s = [], []
 
     def tick(self, world, step, plan, command, status):
         xy, yaw, _ = world.actor_state()
         self.seen.append((np.array(world.ego_pose), xy.copy(), yaw.copy()))
+        self.route_s.append(world.tracker.s)
         return super().tick(world, step, plan, command, status)
 
 
@@ -126,6 +128,11 @@ def test_replay_rebuilds_the_drive_and_the_label_is_the_experts_plan_from_the_di
         np.testing.assert_allclose(episode["ticks"][t]["label"], expert.plan(None), atol=1e-3)
     plan = np.array(episode["ticks"][standing]["label"])
     assert np.linalg.norm(plan[-1]) > 1.0  # from a stand on its road, the expert sets off
+    # the route's target point of a driven sample: the drive's own tracker arc length, the live pose
+    for k, (pose, _, _), s in zip(scene.sample_keyframes, recording.seen, recording.route_s):
+        assert scene.route_s[k] == s
+        want = route_target(scene.route, s, tuple(pose), 20.0)
+        torch.testing.assert_close(scene_target(scene, int(k), 20.0), want, atol=0, rtol=0)
 
 
 @pytest.mark.slow
@@ -308,10 +315,12 @@ def test_aggregation_loop_runs_at_toy_size_through_its_command(tmp_path):
 
 
 @pytest.mark.slow
-def test_driving_experiment_trains_on_recovery_drives(tmp_path):
-    """`python train.py experiment=driving` at toy size: the recovery drives are recorded, rendered
-    into the train split beside the clean samples, the frozen trunk's features are cached, and the run
-    trains and evaluates."""
+@pytest.mark.parametrize("experiment", ["driving", "driving_target"])
+def test_driving_experiment_trains_on_recovery_drives(tmp_path, experiment):
+    """`python train.py experiment=driving` (and `driving_target`) at toy size: the recovery drives are
+    recorded, rendered into the train split beside the clean samples, the frozen trunk's features are
+    cached, and the run trains and evaluates. The target-point run is evaluated beside its same-input
+    baseline and its checkpoint drives closed loop reading the route's target point."""
     from train_helpers import TINY, run_script
 
     toy = [o for o in TINY if not o.startswith("model.backbone")] + [
@@ -325,13 +334,13 @@ def test_driving_experiment_trains_on_recovery_drives(tmp_path):
         "trainer.max_steps=3",
         "data.batch_size=16",
         "logger=csv",
-        "baseline=[mean_trajectory]",
+        "baseline=[mean_trajectory]" if experiment == "driving" else "baseline=true",
         "callbacks.visualization=null",
     ]
     proc = run_script(
         [
             "train.py",
-            "experiment=driving",
+            f"experiment={experiment}",
             *toy,
             f"paths.log_dir={tmp_path}",
             f"hydra.run.dir={tmp_path / 'run'}",
@@ -344,6 +353,30 @@ def test_driving_experiment_trains_on_recovery_drives(tmp_path):
     assert "recording 1 recovery drives on town seed 1001" in proc.stdout + proc.stderr
     assert len(list((tmp_path / "cache" / "synthetic").rglob("driven-*.pt"))) >= 1
     assert "NoAvg" in proc.stdout + proc.stderr and ticks > 0
+    if experiment == "driving":
+        return
+    metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
+    assert metrics["same_input_baseline"] == "target_point_mlp", metrics["same_input_baseline"]
+    assert "Target-point MLP" in metrics["rows"]
+    short = ["routes=smoke", "route_sets.smoke.count=1", "route_sets.smoke.length=60", "animate=false"]
+    out = tmp_path / "cl"
+    proc = run_script(
+        [
+            "scripts/closed_loop.py",
+            f"ckpt_path={tmp_path / 'run'}",
+            "agent=[uad,target_point_mlp]",
+            "baselines_fit.run=checkpoint",
+            "sim.score.timeout_per_metre=0.1",
+            *short,
+            f"paths.log_dir={tmp_path}",
+            f"hydra.run.dir={out}",
+        ],
+        REPO,
+    )
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
+    for agent in ("uad", "target_point_mlp"):
+        (route,) = (out / "closed_loop" / agent).glob("*.json")
+        assert json.loads(route.read_text())["ticks"], f"{agent} planned no tick"
 
 
 @pytest.mark.slow

@@ -180,6 +180,39 @@ def test_can_bus_path_reads_ego_status_only_when_switched_on():
         model({k: v for k, v in batch.items() if k != "ego_status"})
 
 
+def test_target_point_is_read_only_when_switched_on_and_turns_with_the_views():
+    b = batch(queue=1)
+    b["target_point"] = torch.tensor([[1.5, 20.0], [-3.0, 18.0]])
+    off = make().eval()
+    with torch.no_grad():
+        a = off(b)["traj"]
+        assert torch.equal(a, off({**b, "target_point": b["target_point"] + 9.0})["traj"])
+    model = make(use_target_point=True, augment={"rotations": [90, 180, 270]})
+    assert model.config.non_camera_inputs()[-1] == "target_point"
+    assert model.config.input_setting() == "strict+target-point"
+    with torch.no_grad():
+        a = model.eval()(b)["traj"]
+        assert not torch.allclose(a, model({**b, "target_point": b["target_point"] + 9.0})["traj"])
+    model.train()
+    out = model(b)
+    total, _ = model.loss(b, out)
+    total.backward()
+    assert model.planner.target_embed[0].weight.grad.abs().sum() > 0
+    # each rotated view reads the point in its own frame: the original's point rotated with the view
+    seen = []
+    hook = model.planner.target_embed.register_forward_hook(lambda m, i, o: seen.append(i[0].detach()))
+    model(b), model._rotated_views(b, model(b), [90])
+    hook.remove()
+    from uad.geometry import rotate_points
+    from uad.model.planner import TARGET_POINT_SCALE
+
+    rotated = rotate_points(b["target_point"], torch.pi / 2) / TARGET_POINT_SCALE
+    torch.testing.assert_close(seen[-1], rotated)
+    del b["target_point"]
+    with pytest.raises(KeyError, match="target_point"):
+        model.eval()(b)
+
+
 def test_input_settings_name_the_paper_rows():
     assert UAD(toy_config()).config.input_setting() == "strict"
     assert UAD(toy_config(encoder={"can_bus": True})).config.input_setting() == "paper"

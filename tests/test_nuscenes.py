@@ -17,7 +17,14 @@ import torch
 
 from nuscenes_fixture import CAR, FOCAL, IMAGE_H, IMAGE_W, ISLAND, LIDAR_XYZ, PEDESTRIAN, ego_state
 from uad.classes import CLASSES
-from uad.data.batch import CAMERA_NAMES, SAMPLE_SPEC, collate, denormalize_images, validate_sample
+from uad.data.batch import (
+    CAMERA_NAMES,
+    OPTIONAL_INPUT_KEYS,
+    SAMPLE_SPEC,
+    collate,
+    denormalize_images,
+    validate_sample,
+)
 from uad.data.nuscenes import NuScenesDataset, official_split
 from uad.geometry import LEFT, RIGHT, STRAIGHT
 from uad.labels import GT2DBoxes, PretextLabeler
@@ -186,7 +193,8 @@ def test_batch_matches_the_contract_and_the_synthetic_source(nuscenes_root):
     sample = ds[0]
     validate_sample(sample, source="nuScenes fixture")
     for key, (dtype, _) in SAMPLE_SPEC.items():
-        assert sample[key].dtype == dtype, key
+        if key not in OPTIONAL_INPUT_KEYS:  # nuScenes gives no route target point
+            assert sample[key].dtype == dtype, key
     assert sample["rois"]["boxes"].shape[0] >= 1 and sample["bev_mask"].any()
     meta = sample["meta"]
     assert {"token", "scene", "frame", "timestamp", "split", "image_size", "camera_names"} <= set(meta)

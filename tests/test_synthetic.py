@@ -3,6 +3,7 @@ worker counts, the on-disk cache, the labeler hook and clear errors for bad opti
 
 from functools import partial
 
+import numpy as np
 import pytest
 import torch
 
@@ -137,3 +138,30 @@ def test_datamodule_builds_splits_and_passes_the_labeler():
     assert dm.train_dataloader().batch_size == 2 and dm.val_dataloader().batch_size == 3
     dm.setup("test")
     assert seen[-1] == ("test", marker)
+
+
+@pytest.mark.parametrize("bad", [-5.0, 0, True, "far"])
+def test_target_point_option_names_a_bad_distance(bad):
+    with pytest.raises(
+        ValueError, match=r"target_point must be null \(off\) or a distance > 0 in metres, got"
+    ):
+        SyntheticTownDataset("val", image_size=(64, 112), num_scenes={"val": 1}, target_point=bad)
+
+
+def test_target_point_lies_on_the_route_ahead_of_a_clean_sample():
+    """On the expert's clean drive the target point is the route point 20 m of arc ahead."""
+    ds = SyntheticTownDataset("val", image_size=(64, 112), num_scenes={"val": 1}, target_point=20.0)
+    scene = ds.scene(0)
+    for k in (0, 17, 33):
+        point = ds.annotations(k)["target_point"].double().numpy()
+        pose = ds.annotations(k)["meta"]["ego_pose_world"]
+        a = pose[2] - np.pi / 2  # planning frame -> world
+        world = np.array(pose[:2]) + [
+            np.cos(a) * point[0] - np.sin(a) * point[1],
+            np.sin(a) * point[0] + np.cos(a) * point[1],
+        ]
+        gap = np.sqrt(((scene.route.path.points - world) ** 2).sum(1)).min()
+        assert gap < 0.05 and 18.5 < np.linalg.norm(point) <= 20.5, (k, gap, point)
+    assert "target_point" not in SyntheticTownDataset(
+        "val", image_size=(64, 112), num_scenes={"val": 1}
+    ).annotations(0)

@@ -9,6 +9,7 @@ angular: true         # false: no-angular ablation, BEV cells act as sectors
 theta: 4.0            # partition angle in degrees (K = 360 / theta), must divide 360
 delta: 1.2            # direction-label threshold in metres
 use_ego_status: true  # feed ego_status to the plan head (the paper's diamond rows; chosen on val, README)
+use_target_point: false # feed the route's target point to the plan head (data.dataset.target_point; not the paper's input)
 image_size: [64, 112] # expected input [H, W] (the data config owns the size; null = accept any)
 compile: false        # torch.compile backbone + BEV encoder
 channels_last: false  # channels_last memory format in the backbone

@@ -100,12 +100,12 @@ def run_evaluation(
     datamodule,
     ckpt_path: str | None,
     split: str = "val",
-    baselines=tuple(BASELINES),
+    baselines=True,
     seed: int = 0,
 ) -> Evaluation:
     """Validate/test `lit` (weights from ckpt_path) on `split` beside the `baselines` (names, or the
     config's true / false); baselines already set on `lit` with the same names are not refitted."""
-    names = baseline_names(baselines)
+    names = baseline_names(baselines, lit.model.config.non_camera_inputs())
     if tuple(lit.baselines) != names:
         lit.set_baselines(fit_train_baselines(datamodule, names, seed) if names else {})
     stage = "test" if split == "test" else "val"

@@ -9,6 +9,7 @@ Every evaluation table sets each model row beside the baseline that reads the sa
 | `constant_velocity` | Constant velocity | ego_motion | nothing |
 | `ego_motion_mlp` | Ego-motion MLP | ego_motion, command | MLP (the strict model's inputs) |
 | `ego_state_mlp` | Ego-state MLP | ego_motion, ego_status, command | MLP (AD-MLP-like; the CAN-bus / ego-status model's inputs) |
+| `target_point_mlp` | Target-point MLP | ego_motion, ego_status, command, target_point | MLP (a target-point model's inputs; only where the source has the key) |
 
 API (also what closed-loop agents use): `BASELINES[name]` is the class; `fit_baselines(inputs,
 names, seed)` fits them on a data source's `planning_inputs()` (whole-split tensors, no pixels);
@@ -25,19 +26,33 @@ from uad.baselines.constant_velocity import ConstantVelocityBaseline
 from uad.baselines.ego_motion_mlp import EgoMotionMLPBaseline
 from uad.baselines.ego_state_mlp import EgoStateMLPBaseline
 from uad.baselines.mean_trajectory import MeanTrajectoryBaseline
+from uad.baselines.target_point_mlp import TargetPointMLPBaseline
+from uad.data.batch import OPTIONAL_INPUT_KEYS
 
 BASELINES: dict[str, type[Baseline]] = {
     cls.name: cls
-    for cls in (MeanTrajectoryBaseline, ConstantVelocityBaseline, EgoMotionMLPBaseline, EgoStateMLPBaseline)
+    for cls in (
+        MeanTrajectoryBaseline,
+        ConstantVelocityBaseline,
+        EgoMotionMLPBaseline,
+        EgoStateMLPBaseline,
+        TargetPointMLPBaseline,
+    )
 }
 
 
-def baseline_names(value) -> tuple[str, ...]:
-    """The config's `baseline` option as names: a list of names, `true` (all) or `false`/null (none)."""
+def every_baseline(inputs=()) -> tuple[str, ...]:
+    """The baselines a source can feed: those that read no optional input key (`target_point`) it lacks."""
+    return tuple(n for n, c in BASELINES.items() if set(c.reads) & set(OPTIONAL_INPUT_KEYS) <= set(inputs))
+
+
+def baseline_names(value, inputs=()) -> tuple[str, ...]:
+    """The config's `baseline` option as names: a list of names, `true` (every baseline the optional
+    input keys `inputs` can feed) or `false`/null (none)."""
     if value is None or value is False:
         return ()
     if value is True:
-        return tuple(BASELINES)
+        return every_baseline(inputs)
     names = (value,) if isinstance(value, str) else tuple(value)
     unknown = [n for n in names if n not in BASELINES]
     if unknown:
@@ -47,10 +62,11 @@ def baseline_names(value) -> tuple[str, ...]:
     return names
 
 
-def fit_baselines(
-    inputs: dict, names: Iterable[str] = tuple(BASELINES), seed: int = 0
-) -> dict[str, Baseline]:
-    """{name: fitted baseline} in the given order, on whole-split planning inputs (see `Baseline`)."""
+def fit_baselines(inputs: dict, names: Iterable[str] | None = None, seed: int = 0) -> dict[str, Baseline]:
+    """{name: fitted baseline} in the given order (default: every one the inputs can feed), on
+    whole-split planning inputs (see `Baseline`)."""
+    if names is None:
+        names = every_baseline(inputs)
     num_steps = inputs["gt_traj"].shape[1]
     return {
         name: BASELINES[name](num_steps=num_steps).fit(inputs, seed=seed)
@@ -76,7 +92,9 @@ __all__ = [
     "EgoMotionMLPBaseline",
     "EgoStateMLPBaseline",
     "MeanTrajectoryBaseline",
+    "TargetPointMLPBaseline",
     "baseline_names",
+    "every_baseline",
     "fit_baselines",
     "same_input_baseline",
 ]

@@ -45,7 +45,7 @@ def score_rows(baselines: dict, batches: Iterable[dict], protocols=("uniad", "te
 
 def town_rows(
     split: str = "val",
-    names: Iterable[str] = tuple(BASELINES),
+    names: Iterable[str] | None = None,
     seed: int = 0,
     batch_size: int = 16,
     protocols=("uniad", "temavg", "bevplanner"),

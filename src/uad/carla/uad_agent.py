@@ -61,6 +61,11 @@ class UADLeaderboardAgent(AutonomousAgent):
         self.rig = load_rig(cfg.rig)
         device = cfg.device if cfg.device != "auto" else ("cuda" if torch.cuda.is_available() else "cpu")
         self.planner = UADAgent(cfg.ckpt_path, cfg.queue_length, device=device)
+        if self.planner.target_distance is not None:
+            raise ValueError(
+                f"carla agent: checkpoint {cfg.ckpt_path} reads the route's target point "
+                "(model.use_target_point=true), which this agent does not give yet: drive it in the town"
+            )
         position = PositionFilter(cfg.gnss_gain, cfg.vehicle.rear_axle_offset)
         self.sensing = SensorBatcher(
             self.rig, self.planner.image_size, self.planner.queue_length, cfg.lat_ref, cfg.lon_ref, position

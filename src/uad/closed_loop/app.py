@@ -16,7 +16,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from uad import run_record as record
 from uad.checkpoint import resolve_ckpt_path, run_dir_of
-from uad.closed_loop.agents import agent_names, build_agents, fit_inputs
+from uad.closed_loop.agents import agent_names, build_agents, fit_inputs, fit_target_distance
 from uad.closed_loop.evaluate import evaluate_agents
 from uad.closed_loop.report import benchmark_line, write_summary
 from uad.closed_loop.routes import RouteSetConfig, build_route_set
@@ -54,7 +54,7 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
         log(f"fitting the non-visual baselines on {where} ...")
         return fit_inputs(fit.split, fit.get("num_scenes"), run)
 
-    agents = build_agents(names, ckpt, int(cfg.seed), fitted, int(cfg.queue_length))
+    agents = build_agents(names, ckpt, int(cfg.seed), fitted, int(cfg.queue_length), fit_target_distance(run))
     routes = route_set(cfg)
     sim = ClosedLoopConfig.from_dict(OmegaConf.to_container(cfg.sim, resolve=True))
     out = Path(out_dir or cfg.paths.output_dir) / "closed_loop"

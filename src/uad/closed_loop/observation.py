@@ -82,8 +82,9 @@ class Observer:
             images = contract.normalize_images(rgb_u8.float() / 255.0)
         self.frames.append((tuple(world.ego_pose), images))
 
-    def batch(self, ego_status: np.ndarray, command: int) -> dict:
-        """The model batch [B = 1] of the queue (the current frame is the last one recorded)."""
+    def batch(self, ego_status: np.ndarray, command: int, target_point=None) -> dict:
+        """The model batch [B = 1] of the queue (the current frame is the last one recorded); with
+        `target_point` [2] (the route's, `uad.data.synthetic.target_point`) that key too."""
         frames = list(self.frames)
         frames = [frames[0]] * (self.queue_length - len(frames)) + frames  # repeat the oldest at a start
         ref = frames[-1][0]
@@ -95,6 +96,8 @@ class Observer:
             "ego_status": torch.as_tensor(np.asarray(ego_status), dtype=torch.float32)[None],
             "command": torch.tensor([int(command)], dtype=torch.long),
         }
+        if target_point is not None:
+            out["target_point"] = torch.as_tensor(target_point, dtype=torch.float32).reshape(1, 2)
         if self.render:
             out["images"] = torch.stack([im for _, im in frames])[None]  # (1, Q, N, 3, H, W)
         return out

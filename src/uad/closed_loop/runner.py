@@ -30,6 +30,7 @@ from uad.closed_loop.vehicle import BicycleModel, VehicleConfig
 from uad.closed_loop.world import TownWorld
 from uad.data.batch import EGO_STATUS_FIELDS
 from uad.data.synthetic.simulation import DT, WARMUP
+from uad.data.synthetic.target_point import route_target
 from uad.data.synthetic.targets import to_frame
 
 AGENT_STATUS = ("step", "interval", "no_accel")
@@ -200,7 +201,10 @@ def run_route(
             status = ego_status(world.ego_speed, world.ego_accel, world.ego_yaw_rate)
             smooth = smoothed_status(world, last_tick, cfg.plan_every * DT, status)
             seen = agent_status(cfg.agent_status, status, smooth)
-            batch = observer.batch(seen, command)
+            target = None
+            if agent.target_distance is not None:
+                target = route_target(world.route, world.tracker.s, world.ego_pose, agent.target_distance)
+            batch = observer.batch(seen, command, target)
             with torch_threads(cfg.torch_threads):
                 plan = check_plan(agent.plan(batch), agent)
                 if recording is not None:

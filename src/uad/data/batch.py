@@ -11,7 +11,11 @@ from __future__ import annotations
 import torch
 
 # what the network may read at inference time
-MODEL_INPUT_KEYS = ("images", "lidar2img", "ego_motion", "ego_status", "command")
+MODEL_INPUT_KEYS = ("images", "lidar2img", "ego_motion", "ego_status", "command", "target_point")
+# inputs only some sources give: the route's target point [2] (planning frame, m), where a source knows
+# the route ahead (the town with `data.dataset.target_point`, its closed loop); read only by a model
+# with `model.use_target_point=true` and by the baselines that name it
+OPTIONAL_INPUT_KEYS = ("target_point",)
 # training targets derived without 3D manual annotation (trajectory from ego poses, mask from 2D ROIs)
 TARGET_KEYS = ("gt_traj", "gt_traj_mask", "bev_mask", "rois")
 # ground truth that a real deployment would not have: evaluation and visualisation only. One exception,
@@ -46,6 +50,7 @@ SAMPLE_SPEC = {
     "ego_motion": (torch.float32, ("Q", 4, 4)),
     "ego_status": (torch.float32, (len(EGO_STATUS_FIELDS),)),
     "command": (torch.long, ()),
+    "target_point": (torch.float32, (2,)),
     "gt_traj": (torch.float32, (NUM_FUTURE_STEPS, 2)),
     "gt_traj_mask": (torch.float32, (NUM_FUTURE_STEPS,)),
     "bev_mask": (torch.uint8, ("Hb", "Wb")),
@@ -99,11 +104,13 @@ def model_inputs(batch: dict) -> dict:
 
 def validate_sample(sample: dict, source: str = "sample") -> None:
     """Check a sample against the contract; raise naming the key, the expected and the actual layout."""
-    missing = [k for k in (*SAMPLE_SPEC, *LIST_KEYS) if k not in sample]
+    missing = [k for k in (*SAMPLE_SPEC, *LIST_KEYS) if k not in sample and k not in OPTIONAL_INPUT_KEYS]
     if missing:
         raise KeyError(f"{source}: missing batch keys {missing}")
     dims: dict[str, int] = {}
     for key, (dtype, shape) in SAMPLE_SPEC.items():
+        if key not in sample:
+            continue
         value = sample[key]
         if value.dtype != dtype:
             raise TypeError(f"{source}: key {key!r} has dtype {value.dtype}, expected {dtype}")

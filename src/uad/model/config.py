@@ -235,6 +235,9 @@ class UADConfig:
     theta: float = 4.0  # partition angle in degrees, must divide 360
     delta: float = 1.2  # direction-label threshold in metres
     use_ego_status: bool = False  # feed ego_status to the plan head (the paper's diamond rows)
+    # feed the route's target point to the plan head (a non-camera input as TransFuser / TCP read it;
+    # not the paper's method: its own rows, set beside the baselines that read it too)
+    use_target_point: bool = False
     image_size: list[int] | None = None  # expected [H, W] of the input images; null = any
     compile: bool = False  # torch.compile the backbone and BEV encoder in place
     channels_last: bool = False  # channels_last memory format for the backbone
@@ -294,15 +297,20 @@ class UADConfig:
         keys = ["ego_motion", "command"]
         if self.encoder.can_bus or self.use_ego_status:
             keys.append("ego_status")
+        if self.use_target_point:
+            keys.append("target_point")
         return tuple(keys)
 
     def input_setting(self) -> str:
         """Name of the non-camera input setting (README "Non-camera inputs"): `strict` (alignment only),
         `paper` (CAN bus on the BEV queries: the paper's default rows, as UniAD), `ego` (the planner
-        reads ego status: the paper's diamond rows, CAN bus on as well), `ego-no-can-bus` (the rest)."""
+        reads ego status: the paper's diamond rows, CAN bus on as well), `ego-no-can-bus` (the rest);
+        `+target-point` after it when the planner reads the route's target point."""
         if self.use_ego_status:
-            return "ego" if self.encoder.can_bus else "ego-no-can-bus"
-        return "paper" if self.encoder.can_bus else "strict"
+            setting = "ego" if self.encoder.can_bus else "ego-no-can-bus"
+        else:
+            setting = "paper" if self.encoder.can_bus else "strict"
+        return setting + ("+target-point" if self.use_target_point else "")
 
     @classmethod
     def from_dict(cls, d: dict) -> UADConfig:

@@ -7,6 +7,8 @@ per-step displacement and the cumulative sum over time gives P_traj [B, T, 2] in
 is divided by fixed scales first (`EGO_STATUS_SCALE`: inputs of order one learn in few steps). With
 `heading_token`, an embedding of the ego's heading in the view (cos r, sin r; r = 0 outside the
 direction-aware views) is added to the ego queries, so a rotated view is not a guessing game.
+With `target_point`, an embedding of the route's target point (planning frame, divided by
+`TARGET_POINT_SCALE`) is fused the same way as ego status (off by default: not the paper's input).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from uad.model.can_bus import EGO_STATUS_SCALE
 from uad.model.config import PlannerConfig
 
 NUM_COMMANDS = 3
+TARGET_POINT_SCALE = 20.0  # m: the default look-ahead (uad.data.synthetic.target_point), inputs of order one
 
 
 class Planner(nn.Module):
@@ -32,6 +35,7 @@ class Planner(nn.Module):
         direction: bool,
         heading_token: bool = False,
         zero_init: bool = False,
+        target_point: bool = False,
     ):
         super().__init__()
         self.ego_queries = nn.Parameter(torch.randn(steps, channels) * 0.02)
@@ -49,7 +53,12 @@ class Planner(nn.Module):
             if use_ego_status
             else None
         )
-        fused = channels * (3 if use_ego_status else 2)
+        self.target_embed = (
+            nn.Sequential(nn.Linear(2, channels), nn.ReLU(inplace=True), nn.Linear(channels, channels))
+            if target_point
+            else None
+        )
+        fused = channels * (2 + int(use_ego_status) + int(target_point))
         self.fuser = nn.Sequential(nn.Linear(fused, channels), nn.LayerNorm(channels), nn.ReLU(inplace=True))
         self.regression = nn.Sequential(
             nn.Linear(channels, channels), nn.ReLU(inplace=True), nn.Linear(channels, 2)
@@ -65,9 +74,10 @@ class Planner(nn.Module):
         command: torch.Tensor,
         ego_status: torch.Tensor | None = None,
         heading: torch.Tensor | None = None,
+        target_point: torch.Tensor | None = None,
     ):
-        """queries [B, T, K, C] (Q_a^1..Q_a^T), command long [B], heading [B] radians (None = 0)
-        -> traj [B, T, 2], direction [B, T, 3] | None."""
+        """queries [B, T, K, C] (Q_a^1..Q_a^T), command long [B], heading [B] radians (None = 0),
+        target_point [B, 2] m -> traj [B, T, 2], direction [B, T, 3] | None."""
         b, t, _, c = queries.shape
         q = self.ego_queries[None].expand(b, -1, -1)  # (B, T, C)
         if self.heading_embed is not None:
@@ -80,6 +90,10 @@ class Planner(nn.Module):
             if ego_status is None:
                 raise KeyError("model.use_ego_status=true but the batch has no 'ego_status'")
             parts.append(self.ego_embed(ego_status / self.ego_scale)[:, None].expand(b, t, c))
+        if self.target_embed is not None:
+            if target_point is None:
+                raise KeyError("model.use_target_point=true but the batch has no 'target_point'")
+            parts.append(self.target_embed(target_point / TARGET_POINT_SCALE)[:, None].expand(b, t, c))
         deltas = self.regression(self.fuser(torch.cat(parts, -1)))  # (B, T, 2) per-step displacement
         direction = None if self.direction is None else self.direction(q)
         return deltas.cumsum(1), direction

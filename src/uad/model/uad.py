@@ -56,6 +56,7 @@ class UAD(nn.Module):
             direction=w.dir > 0,
             heading_token=cfg.augment.heading_token,
             zero_init=cfg.planner.prior is not None,
+            target_point=cfg.use_target_point,
         )
         self.plan_prior = EgoStatePrior(cfg.num_steps) if cfg.planner.prior else None
         self._neighbours = self.sectors.neighbours(cfg.decoder.window)
@@ -128,23 +129,25 @@ class UAD(nn.Module):
         if self.plan_prior is not None:
             self.plan_prior.fit(inputs, seed)
 
-    def plan(self, queries, command, ego_status=None, heading=None, prior=None) -> dict:
+    def plan(self, queries, command, ego_status=None, heading=None, prior=None, target_point=None) -> dict:
         ego = ego_status if self.config.use_ego_status else None
-        traj, direction = self.planner(queries, command, ego, heading)
+        target = target_point if self.config.use_target_point else None
+        traj, direction = self.planner(queries, command, ego, heading, target)
         if prior is not None:
             traj = traj + prior.to(traj.dtype)  # (B, T, 2): the prior's plan + the head's correction
         return {"traj": traj, "direction": direction}
 
-    def head(self, bev, command, ego_status=None, heading=None, prior=None) -> dict:
+    def head(self, bev, command, ego_status=None, heading=None, prior=None, target_point=None) -> dict:
         """Everything after F_b; run once per view (heading [B]: the ego's heading in the view, radians;
-        prior [B, T, 2]: the plan prior in the view's frame, or None)."""
+        prior [B, T, 2]: the plan prior in the view's frame, or None; target_point [B, 2] in the view's
+        frame, or None)."""
         part = self.partition(bev)
         dec = self.decode(part)
         out = {
             "objectness": part["objectness"],
             "kl": dec["kl"],
             "kl_sum": dec["kl_sum"] if self.config.decoder.free_nats else None,
-            **self.plan(dec["queries"], command, ego_status, heading, prior),
+            **self.plan(dec["queries"], command, ego_status, heading, prior, target_point),
         }
         return {k: v for k, v in out.items() if v is not None}
 
@@ -164,7 +167,9 @@ class UAD(nn.Module):
         prior = None
         if self.plan_prior is not None:
             prior = self.plan_prior(x["ego_motion"], x["ego_status"], x["command"])  # (B, T, 2)
-        out = self.head(bev, x["command"], x.get("ego_status"), prior=prior)
+        out = self.head(
+            bev, x["command"], x.get("ego_status"), prior=prior, target_point=x.get("target_point")
+        )
         if self.detection is not None:
             out.update(self.detection(bev))
         if self.training:
@@ -243,8 +248,11 @@ class UAD(nn.Module):
         prior = outputs.get("prior_traj")
         if prior is not None:
             prior = torch.cat([rotate_points(prior, math.radians(r)) for r in rotations])  # (R*B, T, 2)
+        target = None
+        if cfg.use_target_point:  # the route turns with the view, as the trajectory does
+            target = torch.cat([rotate_points(batch["target_point"], math.radians(r)) for r in rotations])
         command = torch.cat([t["command"] for t in targets])
-        out = self.head(bev, command, ego, heading, prior)
+        out = self.head(bev, command, ego, heading, prior, target)
         return [
             (r, {k: v[i * b : (i + 1) * b] for k, v in out.items()}, targets[i])
             for i, r in enumerate(rotations)

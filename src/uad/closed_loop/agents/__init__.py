@@ -20,11 +20,11 @@ from uad.closed_loop.agents.uad import UADAgent
 
 def agent_names(value, has_checkpoint: bool) -> list[str]:
     """The config's `agent` (a name, a list of names or "all") as a list of names."""
-    from uad.baselines import BASELINES
+    from uad.baselines import BASELINES, every_baseline
 
     names = [value] if isinstance(value, str) else list(value)
     if names == ["all"]:
-        names = ["expert", *BASELINES] + (["uad"] if has_checkpoint else [])
+        names = ["expert", *every_baseline(("target_point",))] + (["uad"] if has_checkpoint else [])
     known = ["expert", "uad", *BASELINES]
     unknown = [n for n in names if n not in known]
     if unknown:
@@ -35,32 +35,59 @@ def agent_names(value, has_checkpoint: bool) -> list[str]:
 
 
 # the parts of a run's data.dataset that decide its planning inputs (no pixels are rendered)
-RUN_DATA_KEYS = ("num_scenes", "seeds", "queue_length", "box_range", "rig", "recovery", "driven")
+RUN_DATA_KEYS = (
+    "num_scenes",
+    "seeds",
+    "queue_length",
+    "box_range",
+    "rig",
+    "recovery",
+    "driven",
+    "target_point",
+)
+
+
+def _run_data(run_dir) -> dict:
+    """The parts of a training run's data.dataset that decide its planning inputs (`RUN_DATA_KEYS`)."""
+    config = Path(run_dir) / "config_resolved.yaml"
+    if not config.is_file():
+        raise FileNotFoundError(f"baselines_fit.run: {config} does not exist (a training run's directory?)")
+    data = OmegaConf.to_container(OmegaConf.load(config).data.dataset, resolve=True)
+    return {k: data[k] for k in RUN_DATA_KEYS if data.get(k) is not None}
+
+
+def fit_target_distance(run_dir=None) -> float:
+    """The look-ahead of the target points the baselines are fitted on: the run's, else the default."""
+    from uad.data.synthetic.target_point import DEFAULT_DISTANCE
+
+    return float(_run_data(run_dir).get("target_point", DEFAULT_DISTANCE) if run_dir else DEFAULT_DISTANCE)
 
 
 def fit_inputs(split: str = "train", num_scenes: int | None = None, run_dir=None) -> dict:
-    """Whole-split planning inputs of the synthetic town (simulation only, no pixels). With `run_dir`
-    (a training run's directory) the data of that run's split instead, recovery drives and driven
-    rounds included: the same samples the run's model was fitted on."""
+    """Whole-split planning inputs of the synthetic town (simulation only, no pixels), target points
+    at `fit_target_distance(run_dir)` included. With `run_dir` (a training run's directory) the data of
+    that run's split instead, recovery drives and driven rounds included: the same samples the run's
+    model was fitted on."""
     from uad.data.synthetic import SyntheticTownDataset
 
     kwargs = {"num_scenes": {split: int(num_scenes)}} if num_scenes else {}
     if run_dir is not None:
-        config = Path(run_dir) / "config_resolved.yaml"
-        if not config.is_file():
-            raise FileNotFoundError(
-                f"baselines_fit.run: {config} does not exist (a training run's directory?)"
-            )
-        data = OmegaConf.to_container(OmegaConf.load(config).data.dataset, resolve=True)
-        kwargs = {k: data[k] for k in RUN_DATA_KEYS if data.get(k) is not None}
+        kwargs = _run_data(run_dir)
+    kwargs["target_point"] = fit_target_distance(run_dir)
     return SyntheticTownDataset(split=split, **kwargs).planning_inputs()
 
 
 def build_agents(
-    names: list[str], ckpt_path: str | None = None, seed: int = 0, fit=None, queue_length: int = 2
+    names: list[str],
+    ckpt_path: str | None = None,
+    seed: int = 0,
+    fit=None,
+    queue_length: int = 2,
+    target_distance: float | None = None,
 ):
     """Agents in the given order; `fit` (a dict of planning inputs, or a function returning one) is
-    only evaluated when a baseline is asked for."""
+    only evaluated when a baseline is asked for; `target_distance` is the look-ahead of its target
+    points (default `fit_target_distance()`)."""
     from uad.baselines import BASELINES, fit_baselines
 
     wanted = [n for n in names if n in BASELINES]
@@ -77,7 +104,8 @@ def build_agents(
         elif name == "uad":
             agents.append(UADAgent(ckpt_path, queue_length))
         else:
-            agents.append(BaselineAgent(fitted[name]))
+            distance = fit_target_distance() if target_distance is None else target_distance
+            agents.append(BaselineAgent(fitted[name], distance))
     return agents
 
 

@@ -21,6 +21,7 @@ class Agent:
     image_size: tuple[int, int] = (64, 112)  # camera resolution it was trained on (when it reads images)
     queue_length: int = 2  # frames per batch (current + history, 0.5 s apart)
     rig = "nuscenes"  # the cameras it was trained with (a conf/rig/ name, a rig YAML or its mapping)
+    target_distance: float | None = None  # m: the route's target point it reads (None: it reads none)
 
     def reset(self, world=None) -> None:
         """Start of a route; `world` only for privileged agents."""

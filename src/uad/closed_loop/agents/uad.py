@@ -67,6 +67,14 @@ class UADAgent(Agent):
         # a history frame is the previous tick's current frame: in eval mode any trunk is a fixed
         # function, so a cache of the last ticks' images (uad.model.trunk_cache) saves its second pass
         self.model.backbone.trunk_cache = TrunkCache(AGENT_TRUNK_CACHE)
+        if self.model.config.use_target_point:
+            distance = training_data_value(ckpt_path, "target_point", None)
+            if distance is None:
+                raise ValueError(
+                    f"checkpoint {ckpt_path}: model.use_target_point=true but its run's "
+                    "config_resolved.yaml has no data.dataset.target_point (the look-ahead it trained with)"
+                )
+            self.target_distance = float(distance)
         self.ckpt_path = str(Path(ckpt_path))
         self.title = title or self.title
 

@@ -12,6 +12,8 @@ The train split may add driven samples after its clean ones (DESIGN.md §11): `r
 round file) and `driven` (paths of drive rounds, e.g. on-policy aggregation rounds). Each is replayed
 (`uad.data.synthetic.driven`) and rendered like a clean sample; its label is the expert's plan from the
 ego's actual state. Val and test never read them, so their samples stay exactly as without.
+With `target_point` (a distance in metres, default off) every sample also gets the route's target
+point (`uad.data.synthetic.target_point`), a non-camera input some models and baselines read.
 """
 
 from __future__ import annotations
@@ -44,6 +46,7 @@ from uad.data.synthetic.render import (
 )
 from uad.data.synthetic.rig import CameraRig
 from uad.data.synthetic.simulation import KEYFRAMES, REASONS, Scene, simulate_scene
+from uad.data.synthetic.target_point import check_distance, scene_target
 from uad.geometry import command_from_trajectory
 
 DEFAULT_SCENES = {"train": 48, "val": 8, "test": 8}
@@ -91,6 +94,7 @@ class SyntheticTownDataset(Dataset):
         recovery: Mapping | None = None,
         driven: list | None = None,
         raster_splits=("train", "val", "test"),
+        target_point: float | None = None,
     ):
         num_scenes = dict(DEFAULT_SCENES if num_scenes is None else num_scenes)
         seeds = dict(DEFAULT_SEEDS if seeds is None else seeds)
@@ -117,6 +121,7 @@ class SyntheticTownDataset(Dataset):
         if len(image_size) != 2:
             raise ValueError(f"synthetic town: image_size must be [H, W], got {list(image_size)}")
         self.split, self.labeler = split, labeler
+        self.target_distance = check_distance(target_point, "synthetic town")
         self.image_size = (int(image_size[0]), int(image_size[1]))
         self.queue_length, self.num_scenes, self.seed = (
             int(queue_length),
@@ -236,6 +241,8 @@ class SyntheticTownDataset(Dataset):
                 self.cache.save(token, raw)
         sample = {k: v for k, v in raw.items() if k != "rgb_u8"}
         sample["images"] = contract.normalize_images(raw["rgb_u8"].float() / 255.0)
+        if self.target_distance is not None:  # not in the cached sample: its distance is an option
+            sample["target_point"] = self.target_point(index)
         if self.labeler is not None:
             t = time.perf_counter()
             sample.update(self.labeler(sample))
@@ -248,15 +255,26 @@ class SyntheticTownDataset(Dataset):
         """The non-camera inputs and the expert trajectory of every sample of the split, without
         rendering (from `annotations`): what the non-visual baselines are fitted on (`uad.baselines`).
         ego_motion [S, Q, 4, 4], ego_status [S, 6], command [S], gt_traj [S, T, 2], gt_traj_mask [S, T].
-        Simulates every scene not yet cached (about 0.3 s each)."""
+        With `target_point` also target_point [S, 2]. Simulates every scene not yet cached (about 0.3 s each)."""
         keys = ("ego_motion", "ego_status", "command", "gt_traj", "gt_traj_mask")
+        if self.target_distance is not None:
+            keys += ("target_point",)
         samples = [self.annotations(i) for i in range(len(self))]
         return {k: torch.stack([s[k] for s in samples]) for k in keys}
 
+    def target_point(self, index: int) -> torch.Tensor:
+        """[2] the route's target point of sample `index` (`uad.data.synthetic.target_point`)."""
+        scene_index, frame = self.locate(index)
+        scene = self.scene(scene_index)
+        return scene_target(scene, int(scene.keyframe_steps[frame]), self.target_distance)
+
     def annotations(self, index: int, rasters: bool = False) -> dict:
         """The simulation-only part of a sample (no pixels): trajectory, command, status, 3D boxes, meta;
-        with `rasters` also occupancy and the road boundary."""
-        return self._annotate(index, rasters)[0]
+        with `rasters` also occupancy and the road boundary; with `target_point` that key."""
+        out = self._annotate(index, rasters)[0]
+        if self.target_distance is not None:
+            out["target_point"] = self.target_point(index)
+        return out
 
     def _annotate(self, index: int, rasters: bool):
         scene_index, frame = self.locate(index)

@@ -38,6 +38,7 @@ class DrivenScene(Scene):
     commands: np.ndarray = None  # [K] route command (-1 where none)
     statuses: np.ndarray = None  # [K, E] ego status the agent was handed
     sample_keyframes: np.ndarray = None  # keyframes that are samples (the ticks after the take-over)
+    route_s: np.ndarray = None  # [K] the ego's route arc length as the drive's tracker found it (m)
 
     def label(self, k: int) -> tuple[torch.Tensor, torch.Tensor]:
         """The teacher's plan [T, 2] at keyframe k and its mask (every step valid)."""
@@ -98,7 +99,7 @@ def replay(episode: dict) -> DrivenScene:
     def capture():
         xy, yaw, _ = world.actor_state()
         status = ego_status(world.ego_speed, world.ego_accel, world.ego_yaw_rate)
-        frames.append((xy, yaw, world.ego_pose, status))
+        frames.append((xy, yaw, world.ego_pose, status, world.tracker.s))
 
     capture()
     for i in range(warm):
@@ -146,6 +147,7 @@ def replay(episode: dict) -> DrivenScene:
         commands=commands,
         statuses=statuses,
         sample_keyframes=np.array(samples, dtype=np.int64),
+        route_s=np.array([f[4] for f in frames]),
     )
 
 
