@@ -48,7 +48,9 @@ def pooled_line(rows: dict) -> str:
     """Mean DS over every route of the rows, and the routes short of DS 100 with their end."""
     routes = {name: r for s in rows.values() for name, r in s["per_route"].items()}
     mean = sum(r["ds"] for r in routes.values()) / len(routes)
-    short = [f"{name} (DS {r['ds']:.1f}, {r['end']})" for name, r in sorted(routes.items()) if r["ds"] < 100.0]
+    short = [
+        f"{name} (DS {r['ds']:.1f}, {r['end']})" for name, r in sorted(routes.items()) if r["ds"] < 100.0
+    ]
     return f"Pooled: {len(routes)} routes, mean DS {mean:.2f}; short of DS 100: {', '.join(short) or 'none'}"
 
 
@@ -60,7 +62,9 @@ def render(manifest: Path) -> str:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("manifests", nargs="+", help="YAML manifests under docs/results/records/")
     for manifest in parser.parse_args(argv).manifests:
         print(f"<!-- records: {manifest} -->\n{render(Path(manifest))}\n")
