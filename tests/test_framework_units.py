@@ -37,6 +37,13 @@ def test_config_differences_name_each_key():
     assert config_differences(saved, current) == ["model.theta: checkpoint=4 config=8"]
     current["extra"] = 1
     assert "model.extra: checkpoint='<missing>' config=1" in config_differences(saved, current)
+    # a key that older code did not write is its default: equal to a config at the default, not another
+    del current["extra"]
+    current["theta"] = 4
+    assert config_differences(saved, {**current, "use_target_point": False}) == []
+    assert config_differences(saved, {**current, "use_target_point": True}) == [
+        "model.use_target_point: checkpoint=False config=True"
+    ]
 
 
 def test_resolve_ckpt_path(tmp_path):

@@ -64,8 +64,12 @@ NON_ARCHITECTURE_KEYS = (
 
 
 def config_differences(saved: dict, current: dict) -> list[str]:
-    """Human-readable list of model-config keys whose values differ (architecture keys only)."""
-    a, b = flatten(saved), flatten(current)
+    """Human-readable list of model-config keys whose values differ (architecture keys only). A key
+    that one side lacks and `UADConfig` knows compares as its default (a checkpoint of older code)."""
+    from uad.model.config import UADConfig
+
+    defaults = flatten(UADConfig().to_dict())
+    a, b = ({**defaults, **flatten(c)} for c in (saved, current))
     diffs = []
     for key in sorted(set(a) | set(b)):
         if key in NON_ARCHITECTURE_KEYS:
