@@ -282,24 +282,21 @@ def test_aggregation_loop_runs_at_toy_size_through_its_command(tmp_path):
     quoted = "[" + ",".join(f'"{o}"' for o in toy) + "]"
     short = ["route_sets.val.count=1", "route_sets.val.length=60", "sim.score.timeout_per_metre=0.1"]
     out = tmp_path / "agg"
-    proc = run_script(
-        [
-            "scripts/aggregate.py",
-            "recipe=synthetic",
-            f"train_overrides={quoted}",
-            "aggregation.rounds=1",
-            "aggregation.mix=[0.5]",
-            "aggregation.routes_per_round=1",
-            "aggregation.route_length=60",
-            "aggregation.finetune_steps=1",
-            "aggregation.workers=1",
-            "closed_loop_overrides=[" + ",".join(f'"{o}"' for o in short) + "]",
-            f"hydra.run.dir={out}",
-            f"paths.log_dir={tmp_path / 'logs'}",
-        ],
-        REPO,
-        timeout=1200,
-    )
+    command = [
+        "scripts/aggregate.py",
+        "recipe=synthetic",
+        f"train_overrides={quoted}",
+        "aggregation.rounds=1",
+        "aggregation.mix=[0.5]",
+        "aggregation.routes_per_round=1",
+        "aggregation.route_length=60",
+        "aggregation.finetune_steps=1",
+        "aggregation.workers=1",
+        "closed_loop_overrides=[" + ",".join(f'"{o}"' for o in short) + "]",
+        f"hydra.run.dir={out}",
+        f"paths.log_dir={tmp_path / 'logs'}",
+    ]
+    proc = run_script(command, REPO, timeout=1200)
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
     table = (out / "aggregation.md").read_text()
     assert table.count("\n") == 4  # header, rule, round 0, round 1
@@ -311,6 +308,13 @@ def test_aggregation_loop_runs_at_toy_size_through_its_command(tmp_path):
     assert round_1["episodes"][0]["seed"] == 1001  # a training town
     resolved = (out / "round_1" / "train" / "config_resolved.yaml").read_text()
     assert "round_1.json" in resolved and "init_from" in resolved
+    # the same command again resumes: every fit, round file and val drive is read, none redone
+    again = run_script(command, REPO, timeout=1200)
+    log = again.stdout + again.stderr
+    assert again.returncode == 0, log[-4000:]
+    assert log.count("reading the finished fit") == 2 and "reading its drives from" in log
+    assert log.count("reading the val drive") == 2 and "$ -m uad.train" not in log
+    assert json.loads((out / "aggregation.json").read_text()) == result
     assert (out / "round_1" / "closed_loop" / "summary.json").is_file()
 
 

@@ -11,6 +11,10 @@ rounds drawn `round_share` of the time, `data.driven_share`), and
 driven on the validation route set (`val_routes`, a town seed of its own): `aggregation.md` is the
 per-round table. Every fit is a `train.py` run in its own directory (`round_<r>/train`), with its
 config and the rounds it read in `config_resolved.yaml`.
+
+Run again into the same directory, the loop resumes: a round file, a finished fit (its `metrics.json`
+beside its checkpoint) and a val drive of that fit (`round_<r>/closed_loop/summary.json`) that are
+there already are read, not redone, so an interrupted loop loses at most the step it was in.
 """
 
 from __future__ import annotations
@@ -110,23 +114,31 @@ def run_aggregation(
     """The whole loop (module doc); `val_score(ckpt, round dir)` returns the val route set summary.
     Returns one row per round and writes aggregation.json / aggregation.md into `out_dir`."""
     from uad.closed_loop.agents import UADAgent
-    from uad.data.synthetic.driven import save_round
+    from uad.data.synthetic.driven import load_round, save_round
 
     out, sim = Path(out_dir), sim or ClosedLoopConfig()
     out.mkdir(parents=True, exist_ok=True)
-    ckpt = init_ckpt or train_round(out / "round_0" / "train", list(train_overrides), log)
-    rows = [_row(0, ckpt, [], val_score(ckpt, out / "round_0"))]
+    ckpt, fitted = (
+        (init_ckpt, False) if init_ckpt else fit_round(out / "round_0" / "train", list(train_overrides), log)
+    )
+    rows = [_row(0, ckpt, [], score_round(val_score, ckpt, out / "round_0", fitted, log))]
     _write(out, rows, config)
     rounds: list[str] = []
     for r in range(1, config.rounds + 1):
         routes = round_routes(config, r)
         mix = float(config.mix[r - 1])
-        log(f"round {r}: {Path(ckpt).name} drives {len(routes)} training routes (expert drives {mix:.0%})")
-        episodes = drive_round(UADAgent(ckpt), routes, mix, sim, config.workers, config.takeover_distance)
-        provenance = {"round": r, "checkpoint": ckpt, "routes": [s.name for s in routes], "mix": mix}
-        rounds.append(
-            str(save_round(out / "rounds" / f"round_{r}.json", "aggregation", episodes, provenance))
-        )
+        round_file = out / "rounds" / f"round_{r}.json"
+        if round_file.is_file() and not fitted:
+            log(f"round {r}: reading its drives from {round_file}")
+            episodes = load_round(round_file)["episodes"]
+        else:
+            log(
+                f"round {r}: {Path(ckpt).name} drives {len(routes)} training routes (expert drives {mix:.0%})"
+            )
+            episodes = drive_round(UADAgent(ckpt), routes, mix, sim, config.workers, config.takeover_distance)
+            provenance = {"round": r, "checkpoint": ckpt, "routes": [s.name for s in routes], "mix": mix}
+            save_round(round_file, "aggregation", episodes, provenance)
+        rounds.append(str(round_file))
         overrides = [
             *train_overrides,
             *finetune_overrides,
@@ -135,10 +147,30 @@ def run_aggregation(
             "data.dataset.driven=[" + ",".join(rounds) + "]",
             f"data.driven_share={'null' if config.round_share is None else config.round_share}",
         ]
-        ckpt = train_round(out / f"round_{r}" / "train", overrides, log)
-        rows.append(_row(r, ckpt, episodes, val_score(ckpt, out / f"round_{r}")))
+        ckpt, fitted = fit_round(out / f"round_{r}" / "train", overrides, log, redo=fitted)
+        rows.append(_row(r, ckpt, episodes, score_round(val_score, ckpt, out / f"round_{r}", fitted, log)))
         _write(out, rows, config)
     return rows
+
+
+def fit_round(out_dir: Path, overrides: list[str], log=print, redo: bool = False) -> tuple[str, bool]:
+    """(checkpoint, whether it was fitted now): a finished fit in `out_dir` is read unless `redo`
+    (an earlier round was refitted, so this one's data or start weights are new)."""
+    if not redo and (out_dir / "metrics.json").is_file():
+        for name in ("last.ckpt", "final.ckpt"):
+            if (out_dir / "checkpoints" / name).is_file():
+                log(f"reading the finished fit {out_dir}")
+                return str(out_dir / "checkpoints" / name), False
+    return train_round(out_dir, overrides, log), True
+
+
+def score_round(val_score, ckpt: str, round_dir: Path, fitted: bool, log=print) -> dict:
+    """The val summary of a round's checkpoint: its earlier drive when the fit was not redone."""
+    summary = round_dir / "closed_loop" / "summary.json"
+    if not fitted and summary.is_file():
+        log(f"reading the val drive {summary}")
+        return json.loads(summary.read_text())["uad"]
+    return val_score(ckpt, round_dir)
 
 
 def _row(r: int, ckpt: str, episodes: list, summary: dict) -> dict:
