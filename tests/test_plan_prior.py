@@ -1,4 +1,4 @@
-"""The ego-state plan prior (`model.planner.prior=ego_state_mlp`): it is the ego-state MLP baseline,
+"""The plan priors (`model.planner.prior=ego_state_mlp | target_point_mlp`): each is its baseline,
 the model starts from it, rotated views rotate it, it is frozen, and a checkpoint carries it."""
 
 from __future__ import annotations
@@ -44,6 +44,25 @@ def test_prior_is_the_ego_state_mlp_baseline_and_the_model_starts_from_it(fitted
     torch.testing.assert_close(traj, baseline, rtol=0, atol=1e-5)
 
 
+def test_target_point_prior_is_the_target_point_mlp_and_the_model_starts_from_it():
+    from uad.baselines.target_point_mlp import TargetPointMLPBaseline
+
+    inputs = planning_inputs()
+    inputs["target_point"] = torch.randn(len(inputs["command"]), 2) * 5 + torch.tensor([0.0, 20.0])
+    torch.manual_seed(0)
+    cfg = toy_config(
+        use_ego_status=True, use_target_point=True, planner={"heads": 2, "prior": "target_point_mlp"}
+    )
+    model = UAD(cfg)
+    model.fit_plan_prior(inputs, seed=5)
+    batch = example_batch(batch_size=2, image_hw=(64, 112), bev_size=20, seed=1)
+    batch["target_point"] = torch.tensor([[3.0, 19.0], [-6.0, 17.0]])
+    baseline = TargetPointMLPBaseline(6).fit(inputs, seed=5).predict(batch)
+    with torch.no_grad():
+        traj = model.eval()(batch)["traj"]
+    torch.testing.assert_close(traj, baseline, rtol=0, atol=1e-5)
+
+
 def test_rotated_views_rotate_the_prior_and_the_prior_never_trains(fitted):
     model, _ = fitted
     model.train()
@@ -53,12 +72,12 @@ def test_rotated_views_rotate_the_prior_and_the_prior_never_trains(fitted):
     captured = {}
     original_plan = model.plan
 
-    def spy(queries, command, ego_status=None, heading=None, prior=None):
+    def spy(queries, command, ego_status=None, heading=None, prior=None, target_point=None):
         if heading is not None:  # the three rotated views come as one batch, view after view
             n = len(heading) // 3
             for k in range(3):
                 captured[round(math.degrees(float(heading[k * n])))] = prior[k * n : (k + 1) * n]
-        return original_plan(queries, command, ego_status, heading, prior)
+        return original_plan(queries, command, ego_status, heading, prior, target_point)
 
     model.plan = spy
     try:
@@ -90,6 +109,10 @@ def test_unfitted_prior_and_bad_settings_are_errors():
         model.eval()(batch)
     with pytest.raises(ValueError, match="needs model.use_ego_status=true"):
         UAD(toy_config(use_ego_status=False, planner={"heads": 2, "prior": "ego_state_mlp"}))
+    with pytest.raises(
+        ValueError, match="reads the route's target point: it needs model.use_target_point=true"
+    ):
+        UAD(toy_config(use_ego_status=True, planner={"heads": 2, "prior": "target_point_mlp"}))
     with pytest.raises(ValueError, match=r"model.planner.prior='kalman' must be null or one of"):
         UAD(toy_config(use_ego_status=True, planner={"heads": 2, "prior": "kalman"}))
 

@@ -13,3 +13,4 @@ data:
     target_point: 20.0
 model:
   use_target_point: true
+baseline: [mean_trajectory, constant_velocity, ego_motion_mlp, ego_state_mlp, target_point_mlp]

@@ -41,7 +41,7 @@ decoder:
   min_std: 0.1        # sigma floor of the prior/posterior Gaussians
 planner:
   heads: 4            # ego-query cross-attention heads
-  prior: null         # null | ego_state_mlp: plan = that frozen baseline's plan (fitted on train) + the head's correction
+  prior: null         # null | ego_state_mlp | target_point_mlp: plan = that frozen baseline's plan (fitted on train) + the head's correction
 loss:                 # weights of Eq. 7; 0 disables the term and its computation
   spat: 2.0           # angular objectness BCE
   drm: 0.1            # dreaming KL(posterior || prior)

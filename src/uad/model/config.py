@@ -114,8 +114,8 @@ class DecoderConfig:
 @dataclass
 class PlannerConfig:
     heads: int = 8  # heads of the ego-query cross-attention
-    # non-visual plan prior (`uad.model.plan_prior`): null, or ego_state_mlp = the plan is that frozen
-    # baseline's plan (fitted on the train split at the start of fit) + the head's correction
+    # non-visual plan prior (`uad.model.plan_prior`): null, or ego_state_mlp / target_point_mlp = the plan
+    # is that frozen baseline's plan (fitted on the train split at the start of fit) + the head's correction
     prior: str | None = None
 
     def __post_init__(self):
@@ -289,6 +289,11 @@ class UADConfig:
         if self.planner.prior is not None and not self.use_ego_status:
             raise ValueError(
                 f"model.planner.prior={self.planner.prior!r} reads ego status: it needs model.use_ego_status=true"
+            )
+        if self.planner.prior == "target_point_mlp" and not self.use_target_point:
+            raise ValueError(
+                "model.planner.prior='target_point_mlp' reads the route's target point: it needs "
+                "model.use_target_point=true"
             )
 
     def non_camera_inputs(self) -> tuple[str, ...]:

@@ -30,7 +30,7 @@ from uad.model.detection_head import DetectionHead
 from uad.model.direction_aware import rotate_ego_status, rotate_features, view_targets
 from uad.model.dreaming_decoder import DreamingDecoder
 from uad.model.ego_status_noise import perturb_ego_status
-from uad.model.plan_prior import EgoStatePrior
+from uad.model.plan_prior import PlanPrior
 from uad.model.planner import Planner
 
 TERMS = ("spat", "drm", "imi", "dir", "cons")
@@ -58,7 +58,7 @@ class UAD(nn.Module):
             zero_init=cfg.planner.prior is not None,
             target_point=cfg.use_target_point,
         )
-        self.plan_prior = EgoStatePrior(cfg.num_steps) if cfg.planner.prior else None
+        self.plan_prior = PlanPrior(cfg.planner.prior, cfg.num_steps) if cfg.planner.prior else None
         self._neighbours = self.sectors.neighbours(cfg.decoder.window)
         # built last, and only when on, so the other parameters initialise as without it
         self.detection = (
@@ -166,7 +166,7 @@ class UAD(nn.Module):
         )
         prior = None
         if self.plan_prior is not None:
-            prior = self.plan_prior(x["ego_motion"], x["ego_status"], x["command"])  # (B, T, 2)
+            prior = self.plan_prior(x)  # (B, T, 2)
         out = self.head(
             bev, x["command"], x.get("ego_status"), prior=prior, target_point=x.get("target_point")
         )
