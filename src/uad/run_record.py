@@ -1,8 +1,8 @@
 """Run records: what a result needs to be traced and compared, in one small JSON per run.
 
 Every `train.py`, `eval.py` and `scripts/closed_loop.py` run writes `record.json` into its run
-directory: the kind of run, the command line, the git commit (and whether the tree had uncommitted
-changes), the seed, the budget (steps asked for and done, wall seconds), the machine (CPU model,
+directory: the kind of run, the command line, the git commit it started from (and whether the tree
+had uncommitted changes then), the seed, the budget (steps asked for and done, wall seconds), the machine (CPU model,
 cores, torch version and threads, GPU), the config fingerprint (`uad.run_reuse`) where a training
 config has one, and the run's metrics (flat). Training is not bit-reproducible across CPUs, so two
 runs of one recipe and seed on two machines are two records, never one number. A results document
@@ -56,6 +56,11 @@ def git_state(repo: Path | None = None) -> dict:
     return {"commit": commit, "dirty": None if status is None else bool(status)}
 
 
+# the code that ran is the code at start (a commit made while a long run trains is not its code):
+# read once, when the run first imports this module
+STARTED_WITH = git_state()
+
+
 def write_record(run_dir, kind: str, metrics: dict, **fields) -> Path:
     """`<run_dir>/record.json` for a run of `kind` with its `metrics` and any other `fields`
     (seed, budget, fingerprint, data, ...)."""
@@ -65,7 +70,7 @@ def write_record(run_dir, kind: str, metrics: dict, **fields) -> Path:
         "kind": kind,
         "command": " ".join([Path(sys.argv[0]).name, *sys.argv[1:]]),
         "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-        **git_state(),
+        **STARTED_WITH,
         "machine": machine(),
         **fields,
         "metrics": metrics,
