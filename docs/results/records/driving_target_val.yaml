@@ -2,6 +2,9 @@
 # routes (routes=val, town seed 6006, 10 x 250 m), seed 1, beside the baselines that read the same.
 # python scripts/closed_loop_records.py docs/results/records/driving_target_val.yaml
 rows:
+  - name: "UAD, experiment=driving_target model.planner.prior=target_point_mlp, seed 1"
+    record: docs/results/records/closed_loop/driving_target_prior_seed1_val_uad.json
+    agent: uad
   - name: "UAD, experiment=driving_target, seed 1"
     record: docs/results/records/closed_loop/driving_target_seed1_val_uad.json
     agent: uad
