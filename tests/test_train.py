@@ -20,7 +20,7 @@ from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 from train_helpers import REPO, TINY, TINY_EVAL, compose_cfg, run_script
-from uad.baselines import BASELINES
+from uad.baselines import BASELINES, every_baseline
 from uad.eval import evaluate
 from uad.lit import UADLitModule
 from uad.metrics import per_sample
@@ -155,7 +155,7 @@ def test_train_writes_checkpoints_config_tables_and_figures(trained_run):
         "Where the expert brakes for an obstacle",
     ):
         assert heading in tables
-    titles = [cls.title for cls in BASELINES.values()]
+    titles = [BASELINES[name].title for name in every_baseline()]  # the four train.yaml lists
     for protocol_block in tables.split("\n### ")[1:4]:  # the NoAvg, TemAvg and BEV-Planner tables
         names = [ln.split("|")[1].strip() for ln in protocol_block.splitlines() if ln.startswith("| ")][1:]
         assert names == ["UAD (ours)", *titles], protocol_block
@@ -212,7 +212,7 @@ def test_eval_reproduces_train_time_metrics_and_refuses_other_models(trained_run
     # eval.py writes the per-sample file too: the same samples, the same numbers as train's evaluation
     evaluated, trained = (per_sample.load(d / "per_sample.npz") for d in (tmp_path / "eval", out))
     assert evaluated["token"].tolist() == trained["token"].tolist() and len(trained["token"]) == 4
-    assert list(evaluated["rows"]) == ["model", *BASELINES]
+    assert list(evaluated["rows"]) == ["model", *every_baseline()]
     for name in evaluated["rows"]:
         assert np.allclose(evaluated["rows"][name]["l2"], trained["rows"][name]["l2"], atol=1e-5)
         assert np.array_equal(evaluated["rows"][name]["col"], trained["rows"][name]["col"])
