@@ -38,7 +38,6 @@ class DrivenScene(Scene):
     commands: np.ndarray = None  # [K] route command (-1 where none)
     statuses: np.ndarray = None  # [K, E] ego status the agent was handed
     sample_keyframes: np.ndarray = None  # keyframes that are samples (the ticks after the take-over)
-    route_s: np.ndarray = None  # [K] the ego's route arc length as the drive's tracker found it (m)
 
     def label(self, k: int) -> tuple[torch.Tensor, torch.Tensor]:
         """The teacher's plan [T, 2] at keyframe k and its mask (every step valid)."""

@@ -54,6 +54,9 @@ class Scene:
     ego_reason: np.ndarray  # [T] index into traffic.REASONS
     ego_braking: np.ndarray  # [T] bool
     keyframe_steps: np.ndarray  # [K] step index of each keyframe
+    # [steps] the ego's route arc length at every step of ego_xy (m): a drive's tracker writes it, a clean
+    # scene's is found once on first use (`uad.data.synthetic.target_point.scene_target`)
+    route_s: np.ndarray | None = None
 
     @property
     def num_keyframes(self) -> int:

@@ -28,12 +28,13 @@ def route_target(route: Route, s: float, pose: tuple, distance: float) -> torch.
 
 def scene_target(scene, step: int, distance: float) -> torch.Tensor:
     """[2]: the target point of a simulated or driven scene at step `step` of its `ego_xy`: a drive's
-    arc length is its tracker's (`DrivenScene.route_s`), a clean scene's is found along its path from
-    the start (the ego is on the route there, so the two searches agree)."""
+    arc length is its tracker's (`Scene.route_s`), a clean scene's is found once along its whole path
+    and kept on the scene (the ego is on the route there, so the two searches agree)."""
     from uad.closed_loop.command import arc_positions
 
-    route_s = getattr(scene, "route_s", None)
-    s = route_s[step] if route_s is not None else arc_positions(scene.route, scene.ego_xy[: step + 1])[-1]
+    if scene.route_s is None:
+        scene.route_s = arc_positions(scene.route, scene.ego_xy)
+    s = scene.route_s[step]
     pose = (float(scene.ego_xy[step, 0]), float(scene.ego_xy[step, 1]), float(scene.ego_yaw[step]))
     return route_target(scene.route, s, pose, distance)
 
