@@ -124,12 +124,25 @@ def test_train_throughput_split(tmp_path):
     out = tmp_path / "train.json"
     """A training step under the bf16-mixed lever (CPU autocast): forward, loss, backward, AdamW."""
     overrides = ["mode=train", *TOY_DATA, "model.augment.rotations=[180]", "trainer.precision=bf16-mixed"]
-    run(compose_benchmark(*overrides, f"out={out}"))
+    frozen_trunk = [
+        "model.backbone.frozen_stages=4",
+        "model.backbone.trunk_cache=256",
+    ]  # as experiment=driving
+    run(compose_benchmark(*overrides, *frozen_trunk, f"out={out}"))
     data = load(out)
     assert set(data["phases"]) == set(PHASES)
     assert sum(p["share"] for p in data["phases"].values()) == pytest.approx(1.0)
     assert data["samples_per_s"] > 0 and data["batch_size"] == 2 and data["num_workers"] == 0
     assert data["steps"] == 2 and data["step"]["n"] == 2 and data["precision"] == "bf16-mixed"
+    parts = data["modules"]  # the forward phase by part, inclusive, over the timed steps only
+    assert set(parts) == {"backbone", "trunk (in backbone)", "bev_encoder", "angular", "decoder", "planner"}
+    assert all(p["n"] == 2 and p["median"] > 0 for p in parts.values())
+    assert parts["trunk (in backbone)"]["mean"] <= parts["backbone"]["mean"]
+    assert (
+        data["trunk_cache"]["misses"] > 0 and data["trunk_cache"]["hits"] >= 0
+    )  # the first batch is computed
+    outer = sum(parts[k]["share"] for k in ("backbone", "bev_encoder", "angular", "decoder", "planner"))
+    assert outer <= data["phases"]["forward"]["share"] + 1e-6  # the parts run inside the forward phase
 
 
 @pytest.mark.slow

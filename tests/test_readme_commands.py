@@ -35,7 +35,7 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `python train.py experiment=driving_target` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
 | `python scripts/aggregate.py [recipe=driving] [init_ckpt=<run dir>]` | tests/test_driven_data.py::test_aggregation_loop_runs_at_toy_size_through_its_command |
 | `python scripts/data_stats.py --split train --recovery 48` | tests/test_driven_data.py::test_data_stats_shows_how_far_recovery_samples_lie_from_the_lane |
-| `python scripts/closed_loop_records.py docs/results/records/<table>.yaml` | tests/test_closed_loop_records.py::test_there_are_manifests_and_the_command_prints_them |
+| `python scripts/records_table.py docs/results/records/<table>.yaml` | tests/test_records_table.py::test_there_are_manifests_and_the_command_prints_them |
 | `python scripts/closed_loop_compare.py --a <run dirs, seeds 1..n> --b <run dirs, same seeds>` | tests/test_closed_loop_compare.py::test_script_prints_the_table |
 | `python scripts/carla_collect.py out=/data/carla_logs [town=Town05 episodes=10]` | test_carla_collect_prints_its_config_and_names_a_missing_server, tests/test_carla_collect.py::test_callback_readings_become_a_raw_log_the_data_source_reads |
 | `scripts/carla_town05.sh <ckpt or run dir> short` | tests/test_carla_parts.py::test_town05_script_checks_its_setup_and_builds_the_leaderboard_command, tests/test_carla_agent.py::test_the_leaderboard_loads_the_agent_file_by_path |
@@ -358,9 +358,18 @@ def test_train_on_town_raw_logs_with_cached_grounding_dino_rois(town_raw_logs, t
     # are null in metrics.json and n/a in every printed table, never 0.00; L2 is measured
     toy_eval = [o for o in TINY_EVAL if not o.startswith("data.dataset.num_scenes")]
     args = ["eval.py", *data, "detector=cached", f"detector.cache_dir={cache}", f"ckpt_path={run}", *toy_eval]
-    args += [*ONE_STEP[:3], ONE_STEP[-1], "labels.conf_threshold=0.0", f"hydra.run.dir={tmp_path / 'eval'}"]
+    args += [*ONE_STEP[:3], "baseline=[mean_trajectory,ego_state_mlp]", "labels.conf_threshold=0.0"]
+    args += [f"hydra.run.dir={tmp_path / 'eval'}"]
     log = ok(run_script(args, REPO))
-    rows = read_metrics(tmp_path / "eval" / "metrics.json").rows
+    evaluation = read_metrics(tmp_path / "eval" / "metrics.json")
+    rows = evaluation.rows
+    # its run record holds the model's row and the same-input baseline's, n/a (null) kept as null
+    record = json.loads((tmp_path / "eval" / "record.json").read_text())
+    assert record["kind"] == "eval" and evaluation.same_input_row is not None
+    same = rows[evaluation.same_input_row]
+    assert record["metrics"]["noavg/l2_avg"] == rows[MODEL_ROW]["noavg/l2_avg"]
+    assert record["metrics"]["same_input_baseline/noavg/l2_avg"] == same["noavg/l2_avg"]
+    assert record["metrics"]["same_input_baseline/noavg/col_avg"] is None
     for title, metrics in rows.items():
         needs_gt = [k for k in metrics if k.split("/")[-1].startswith(("col", "int_"))]
         # the commands the one val sample does not have read NaN ("-"), as on every source

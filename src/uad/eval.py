@@ -50,10 +50,15 @@ def evaluate(cfg: DictConfig) -> tuple[dict, dict]:
     )
     rank_zero_info(f"\n{markdown}")
     if trainer.is_global_zero:
+        same = evaluation.same_input_row  # the baseline that reads the model's own non-camera inputs
+        same_metrics = {} if same is None else evaluation.rows[same]
         record.write_record(
             cfg.paths.output_dir,
             "eval",
-            evaluation.rows[MODEL_ROW],
+            {
+                **evaluation.rows[MODEL_ROW],
+                **{f"same_input_baseline/{k}": v for k, v in same_metrics.items()},
+            },
             seed=int(cfg.seed),
             checkpoint=str(ckpt_path),
             split=cfg.split,

@@ -88,9 +88,7 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
             metrics.update({f"eval/{k}": v for k, v in rows[MODEL_ROW].items()})
             if evaluation.same_input_row is not None:
                 same = rows[evaluation.same_input_row]
-                metrics.update(
-                    {f"eval/same_input_baseline/{k}": same[k] for k in ("noavg/l2_avg", "noavg/col_avg")}
-                )
+                metrics.update({f"eval/same_input_baseline/{k}": v for k, v in same.items()})
             objects.update(rows=rows, evaluation=evaluation, evaluated_ckpt=best)
             if key is not None:
                 run_reuse.record_run(reuse.index_dir, key, output_dir)

@@ -1,6 +1,6 @@
 # The driving recipe with the route's target point (experiment=driving_target) on the validation
 # routes (routes=val, town seed 6006, 10 x 250 m), seed 1, beside the baselines that read the same.
-# python scripts/closed_loop_records.py docs/results/records/driving_target_val.yaml
+# python scripts/records_table.py docs/results/records/driving_target_val.yaml
 rows:
   - name: "UAD, experiment=driving_target model.planner.prior=target_point_mlp, seed 1"
     record: docs/results/records/closed_loop/driving_target_prior_seed1_val_uad.json

@@ -1,5 +1,5 @@
 # The driving recipe on the validation routes (routes=val, town seed 6006, 10 x 250 m), seed 1.
-# python scripts/closed_loop_records.py docs/results/records/driving_val.yaml
+# python scripts/records_table.py docs/results/records/driving_val.yaml
 rows:
   - name: "Expert (privileged)"
     record: docs/results/records/closed_loop/val_expert_mean_trajectory.json

@@ -1,6 +1,6 @@
 # The expert on 12 town seeds no route set or data split uses (10 routes of 250 m each), one closed_loop.py
 # multirun (docs/closed_loop.md, The expert on unseen towns).
-# python scripts/closed_loop_records.py docs/results/records/expert_sweep.yaml
+# python scripts/records_table.py docs/results/records/expert_sweep.yaml
 pooled: true
 rows:
   - name: "Expert, town seed 8001"

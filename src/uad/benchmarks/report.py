@@ -90,6 +90,16 @@ def train_table(result: dict, name: str) -> str:
     rows.append(f"| step | {_ms(result['step'])} | 100.0 |")
     rows.append(f"| samples/s | {result['samples_per_s']:.2f} | |")
     rows.append(f"| Peak memory (MB, {result['memory_kind']}) | {result['peak_memory_mb']:.0f} | |")
+    if result.get("trunk_cache"):
+        c = result["trunk_cache"]
+        rows.append(
+            f"| Trunk cache (images served / computed, warm-up included) | {c['hits']} / {c['misses']} | |"
+        )
+    if result.get("modules"):
+        rows += ["", "| Forward, by part (inclusive) | ms / step, median [IQR] | Share of step time (%) |"]
+        rows.append("|---|---:|---:|")
+        for part, s in result["modules"].items():
+            rows.append(f"| {part} | {_ms(s)} | {100 * s['share']:.1f} |")
     return "\n".join(rows)
 
 

@@ -41,6 +41,47 @@ class Clock:
         return [1000.0 * (b - a) for a, b in zip(marks, marks[1:])]
 
 
+class ModuleClock:
+    """Forward milliseconds of named modules, summed per step: where the forward phase goes.
+
+    Each module's time is inclusive (a module that holds another counts its time too) and sums every
+    call in the step (the direction-aware views call the head once more). Forward hooks mark the
+    module's start and end; on CUDA they read the clock without synchronising, so use it on the CPU.
+    """
+
+    def __init__(self, modules: dict):
+        self.steps: dict[str, list[float]] = {name: [] for name in modules}
+        self._open: dict[str, float] = {}
+        self._step: dict[str, float] = dict.fromkeys(modules, 0.0)
+        self._handles = []
+        for name, module in modules.items():
+            self._handles.append(module.register_forward_pre_hook(self._start(name)))
+            self._handles.append(module.register_forward_hook(self._stop(name)))
+
+    def _start(self, name):
+        def hook(module, args):
+            self._open[name] = time.perf_counter()
+
+        return hook
+
+    def _stop(self, name):
+        def hook(module, args, output):
+            self._step[name] += 1000.0 * (time.perf_counter() - self._open.pop(name))
+
+        return hook
+
+    def end_step(self, keep: bool) -> None:
+        """Close a step: its sums are kept (a timed step) or dropped (warm-up)."""
+        for name, ms in self._step.items():
+            if keep:
+                self.steps[name].append(ms)
+            self._step[name] = 0.0
+
+    def close(self) -> None:
+        for handle in self._handles:
+            handle.remove()
+
+
 def summarize(values: list[float]) -> dict:
     """Median and spread (interquartile range and p10-p90) of a list of milliseconds."""
     v = np.asarray(values, dtype=np.float64)
