@@ -127,3 +127,44 @@ def test_prior_does_not_change_the_other_weights_initialisation():
         if not k.startswith("planner.regression.2."):  # zero-initialised with a prior
             torch.testing.assert_close(with_prior.state_dict()[k], v, msg=k)
     assert prior_keys
+
+
+def test_prior_residual_weight_emphasises_the_samples_the_prior_misses(fitted):
+    from uad.model import losses
+
+    model, _ = fitted
+    batch = example_batch(batch_size=2, image_hw=(64, 112), bev_size=20, seed=4)
+    model.train()
+    out = model(batch)
+    targets = {"gt_traj": batch["gt_traj"], "gt_traj_mask": batch["gt_traj_mask"]}
+    assert model._prior_residual_weight(out, targets) is None  # off by default: the paper's L_imi
+    model.config.planner.prior_residual_weight = 2.0
+    try:
+        weight = model._prior_residual_weight(out, targets)
+    finally:
+        model.config.planner.prior_residual_weight = 0.0
+    mask = batch["gt_traj_mask"]
+    residual = ((out["prior_traj"] - batch["gt_traj"]).norm(dim=-1) * mask).sum(1) / mask.sum(1)
+    torch.testing.assert_close(weight, 1 + 2.0 * residual)
+    # the weighted L1 is the weighted mean of each sample's own L1: a sample of weight w counts w times
+    traj = out["traj"].detach()
+    per_sample = [
+        losses.imitation_loss(traj[i : i + 1], batch["gt_traj"][i : i + 1], mask[i : i + 1]) for i in (0, 1)
+    ]
+    steps = mask.sum(1)
+    expected = sum(weight[i] * steps[i] * per_sample[i] for i in (0, 1)) / (weight * steps).sum()
+    torch.testing.assert_close(losses.imitation_loss(traj, batch["gt_traj"], mask, weight), expected)
+
+
+def test_prior_residual_weight_needs_a_prior_and_a_sign():
+    with pytest.raises(
+        ValueError, match="prior_residual_weight=1.0 weighs samples .* it needs model.planner.prior"
+    ):
+        UAD(toy_config(use_ego_status=True, planner={"heads": 2, "prior_residual_weight": 1.0}))
+    with pytest.raises(ValueError, match=r"model.planner.prior_residual_weight=-1.0 must be >= 0"):
+        UAD(
+            toy_config(
+                use_ego_status=True,
+                planner={"heads": 2, "prior": "ego_state_mlp", "prior_residual_weight": -1.0},
+            )
+        )

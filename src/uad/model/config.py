@@ -117,12 +117,24 @@ class PlannerConfig:
     # non-visual plan prior (`uad.model.plan_prior`): null, or ego_state_mlp / target_point_mlp = the plan
     # is that frozen baseline's plan (fitted on the train split at the start of fit) + the head's correction
     prior: str | None = None
+    # imitation weight of a sample = 1 + this x its prior residual (metres of mean L2 between the expert's
+    # future and the prior's plan); 0 = every sample alike (the paper's L_imi). Needs a prior.
+    prior_residual_weight: float = 0.0
 
     def __post_init__(self):
         from uad.model.plan_prior import PRIORS
 
         if self.prior is not None and self.prior not in PRIORS:
             raise ValueError(f"model.planner.prior={self.prior!r} must be null or one of {PRIORS}")
+        if not self.prior_residual_weight >= 0:
+            raise ValueError(
+                f"model.planner.prior_residual_weight={self.prior_residual_weight} must be >= 0 (0 = off)"
+            )
+        if self.prior_residual_weight and self.prior is None:
+            raise ValueError(
+                f"model.planner.prior_residual_weight={self.prior_residual_weight} weighs samples by their "
+                "residual from the plan prior: it needs model.planner.prior"
+            )
 
 
 @dataclass

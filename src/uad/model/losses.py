@@ -32,10 +32,22 @@ def dreaming_loss(
     return kl_sum.sum(1).clamp(min=free_nats).mean() / (elements * kl_sum.shape[1])
 
 
-def imitation_loss(traj: torch.Tensor, gt: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
-    """L_imi: L1 distance |P_t - G_t|_1 averaged over the valid steps. traj, gt [B, T, 2], mask [B, T]."""
+def imitation_loss(
+    traj: torch.Tensor, gt: torch.Tensor, mask: torch.Tensor, sample_weight: torch.Tensor | None = None
+) -> torch.Tensor:
+    """L_imi: L1 distance |P_t - G_t|_1 averaged over the valid steps. traj, gt [B, T, 2], mask [B, T];
+    sample_weight [B] makes it the weighted mean (the same scale, other samples emphasised)."""
     dist = (traj - gt).abs().sum(-1)  # (B, T)
+    if sample_weight is not None:
+        mask = mask * sample_weight[:, None].to(mask)
     return (dist * mask).sum() / mask.sum().clamp(min=1)
+
+
+def prior_residual(prior: torch.Tensor, gt: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+    """How far the expert's future lies from the non-visual prior's plan: the mean L2 over the valid
+    steps [B] (metres). L2, so a rotated view has the residual of its original."""
+    dist = (prior - gt).norm(dim=-1)  # (B, T)
+    return (dist * mask).sum(1) / mask.sum(1).clamp(min=1)
 
 
 def direction_loss(logits: torch.Tensor, labels: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:

@@ -203,13 +203,16 @@ class UAD(nn.Module):
         if rotations:
             views += self._rotated_views(batch, outputs, rotations)
         parts = {k: [] for k in TERMS}
+        sample_weight = self._prior_residual_weight(outputs, views[0][2])
         for _, out, tgt in views:
             if w.spat:
                 parts["spat"].append(losses.spatial_loss(out["objectness"], tgt["y_obj"]))
             if w.drm:
                 parts["drm"].append(self._dreaming_loss(out))
             if w.imi:
-                parts["imi"].append(losses.imitation_loss(out["traj"], tgt["gt_traj"], tgt["gt_traj_mask"]))
+                parts["imi"].append(
+                    losses.imitation_loss(out["traj"], tgt["gt_traj"], tgt["gt_traj_mask"], sample_weight)
+                )
             if w.dir:
                 parts["dir"].append(
                     losses.direction_loss(out["direction"], tgt["direction"], tgt["gt_traj_mask"])
@@ -234,6 +237,17 @@ class UAD(nn.Module):
             terms["det"] = self._detection_loss(batch, outputs)
             total = total + cfg.detection_head.weight * terms["det"]
         return total, {k: v.detach() for k, v in terms.items()}
+
+    def _prior_residual_weight(self, outputs: dict, targets: dict) -> torch.Tensor | None:
+        """[B] imitation weights 1 + planner.prior_residual_weight x (metres the expert's future lies
+        from the prior's plan), or None when off: the samples the prior cannot explain (a pedestrian
+        stepping out, a leader braking) are the ones only the cameras can, and with L1 each sample
+        pulls on the correction equally however far off the prior is."""
+        alpha = self.config.planner.prior_residual_weight
+        if not alpha or "prior_traj" not in outputs:
+            return None
+        residual = losses.prior_residual(outputs["prior_traj"], targets["gt_traj"], targets["gt_traj_mask"])
+        return 1.0 + alpha * residual.detach()
 
     def _rotated_views(self, batch: dict, outputs: dict, rotations: list) -> list:
         """[(r, outputs, targets)] of every rotated view, all views through the head in one batch
