@@ -44,6 +44,11 @@ route_sets:               # uad.closed_loop.routes.RouteSetConfig; seeds 1001/20
     town_seed: 6006
     count: 10
     length: 250.0
+  val_turns:              # the val town's first 10 routes with 3 turns or more (30 left/right turns): turns scored one by one
+    town_seed: 6006
+    count: 10
+    length: 250.0
+    min_turns: 3
 sim:                      # uad.closed_loop.runner.ClosedLoopConfig
   plan_every: 5           # 10 Hz simulation steps per planning tick (2 Hz, as UAD)
   yield_time: 2.0         # s: a pedestrian waits at the kerb for an ego closer than this

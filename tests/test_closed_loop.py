@@ -200,3 +200,43 @@ def test_config_file_matches_the_code_defaults_and_refuses_data_seeds():
         ValueError, match=r"agent_status='smooth' is not one of \['step', 'interval', 'no_accel'\]"
     ):
         ClosedLoopConfig.from_dict({"agent_status": "smooth"})
+
+
+def test_junction_passages_are_scored_one_by_one():
+    """Four connectors, each meeting another outcome; a fifth the route never reaches."""
+    from uad.closed_loop.junctions import APPROACH, EXIT, JunctionMonitor, turn_counts
+
+    turns = [(20.0, 30.0, "left"), (60.0, 70.0, "right"), (100.0, 110.0, "straight"), (140.0, 150.0, "left")]
+    turns += [(300.0, 310.0, "right"), (5.0, 15.0, "right")]  # past the route's length; before take-over
+    monitor = JunctionMonitor(turns, start=10.0, length=200.0)
+    spans = [(p.start, p.end) for p in monitor.passages]
+    assert spans == [
+        (10.0 - APPROACH, 20.0 + EXIT),
+        (50.0 - APPROACH, 60.0 + EXIT),
+        (90.0 - APPROACH, 100.0 + EXIT),
+        (130.0 - APPROACH, 140.0 + EXIT),
+    ]
+    for progress in np.arange(0.0, 135.0, 0.5):
+        outside = 52.0 <= progress <= 53.0  # in the right turn
+        collision = progress == 95.0  # in the straight crossing
+        monitor.update(progress, outside, collision)
+    junctions = monitor.finish(completed=False)  # blocked at 134.5 m: in the last left turn
+    assert [j["outcome"] for j in junctions] == ["in_lane", "left_lane", "collided", "blocked"]
+    counts = turn_counts([junctions, [{"command": "left", "outcome": "not_reached"}]])
+    assert counts["left"] == {
+        "in_lane": 1,
+        "left_lane": 0,
+        "collided": 0,
+        "blocked": 1,
+        "not_reached": 1,
+        "passages": 2,
+        "success": 0.5,
+    }
+    assert counts["right"]["left_lane"] == 1 and counts["straight"]["collided"] == 1
+    assert counts["right"]["success"] == 0.0
+    empty = turn_counts([])
+    assert empty["left"]["passages"] == 0 and math.isnan(empty["left"]["success"])
+    # a route that reaches its end comes out of a passage cut short by it
+    short = JunctionMonitor([(20.0, 30.0, "left")], start=0.0, length=35.0)
+    short.update(34.9, False, False)
+    assert short.finish(completed=True)[0]["outcome"] == "in_lane"

@@ -174,6 +174,9 @@ def test_driving_off_the_road_reduces_route_completion():
     )
     assert off.score["ds"] < 80.0
     assert any(i.kind == "outside_route_lanes" and i.detail == "off road" for i in off.infractions)
+    # the shift ends inside the approach of the route's left turn: that passage left the lane
+    assert [(j["command"], j["outcome"]) for j in clean.junctions] == [("left", "in_lane")]
+    assert [(j["command"], j["outcome"]) for j in off.junctions] == [("left", "left_lane")]
 
 
 @pytest.mark.slow
@@ -193,3 +196,5 @@ def test_same_checkpoint_and_routes_give_the_same_score(tmp_path):
 def test_expert_completes_a_route_with_a_turn():
     result = run_route(ExpertAgent(), RouteSpec("r", 4004, 1, 90.0))
     assert result.end == "completed" and result.score["ds"] == 100.0
+    # its one junction passage (the connector it takes over on is not one) is a left turn, in lane
+    assert [(j["command"], j["outcome"]) for j in result.junctions] == [("left", "in_lane")]

@@ -12,6 +12,7 @@ step it happens:
   `lane_tolerance` (off-road: sidewalk, kerb, grass) or, outside junctions, lies left of the road's
   centre line (the opposite lane). The route progress made meanwhile is the `outside` distance; each
   episode is also recorded as an event at its start;
+- junction passages: each scored on its own (`junctions.py`);
 - ends: no progress of `progress_step` for `blocked_time` (AgentBlockedTest); route deviation
   (InRouteTest): more than `max_deviation` from the route, or more than `far_share` of the route's
   length progressed while more than half of it away (the town has no walls: without this an agent
@@ -28,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from uad.closed_loop.collision import contacts
+from uad.closed_loop.junctions import JunctionMonitor
 from uad.closed_loop.score import Infraction, RouteResult
 from uad.data.synthetic.map import CENTER_LINE, MARKING, ROAD
 from uad.data.synthetic.roads import LANE_WIDTH
@@ -64,6 +66,7 @@ class RouteMonitor:
         self.was_outside = False
         self.end: str | None = None
         self.time = 0.0
+        self.junctions = JunctionMonitor(world.route.turns, self.start, self.length)
 
     def update(self, world, time: float) -> str | None:
         """Check the world after a step at `time` (s since take-over); returns the route end or None."""
@@ -79,13 +82,16 @@ class RouteMonitor:
             if not self.was_outside:
                 self.infractions.append(Infraction("outside_route_lanes", time, x, y, detail=reason))
         self.was_outside = bool(reason)
+        collision = False
         for key, actor, name, kind in contacts(world):
             last = self.last_contact.get(key, -math.inf)
             if time - last > cfg.collision_memory + 1e-6:
+                collision = True
                 self.infractions.append(
                     Infraction(kind, time, x, y, actor, name, f"ego speed {world.ego_speed:.2f} m/s")
                 )
             self.last_contact[key] = time
+        self.junctions.update(self.progress, bool(reason), collision)
         if self.progress >= self.mark + cfg.progress_step:
             self.mark, self.mark_time = self.progress, time
         if self.length - self.progress < 1.0 and world.tracker.distance < 10.0:
@@ -145,4 +151,5 @@ class RouteMonitor:
             self.time,
             list(self.infractions),
             dict(timing or {}),
+            junctions=self.junctions.finish(self.end == "completed"),
         )

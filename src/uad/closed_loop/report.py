@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from uad.closed_loop.junctions import OUTCOMES
 from uad.closed_loop.score import RouteResult
 
 PER_KM = (
@@ -60,6 +61,27 @@ def summary_table(summaries: dict, titles: dict | None = None) -> str:
     return "\n".join(lines)
 
 
+def turn_table(summaries: dict, titles: dict | None = None) -> str:
+    """Markdown: junction passages per agent and command, in lane / left the lane / collided / blocked
+    (not reached: the route ended first), and the share of the reached passages driven in lane."""
+    titles = titles or {}
+    head = (
+        "| agent | command | in lane | "
+        + " | ".join(o.replace("_", " ") for o in OUTCOMES[1:])
+        + " | success |"
+    )
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for name, s in summaries.items():
+        for command, c in s["turns"].items():
+            rate = "n/a" if not c["passages"] else f"{100 * c['success']:.0f} % of {c['passages']}"
+            lines.append(
+                f"| {titles.get(name, name)} | {command} | "
+                + " | ".join(str(c[o]) for o in OUTCOMES)
+                + f" | {rate} |"
+            )
+    return "\n".join(lines)
+
+
 def per_route_table(results: dict) -> str:
     """Markdown: DS per route (rows) and agent (columns), with each agent's route end."""
     agents = list(results)
@@ -78,6 +100,8 @@ def write_summary(out_dir: Path, summaries: dict, results: dict, titles: dict, h
         [
             header,
             summary_table(summaries, titles),
+            "Junction passages, each scored on its own (uad.closed_loop.junctions)",
+            turn_table(summaries, titles),
             "Per route: driving score (route end)",
             per_route_table(results),
             "Benchmark (wall time on this machine)",

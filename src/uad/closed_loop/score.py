@@ -25,6 +25,8 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from uad.closed_loop.junctions import turn_counts
+
 PENALTIES = {
     "collision_pedestrian": 0.50,
     "collision_vehicle": 0.60,
@@ -69,6 +71,8 @@ class RouteResult:
     situations: dict = field(default_factory=dict)  # what the route holds (situations.route_situations)
     # per planning tick: status seen, command, plan (runner.tick_record)
     ticks: list = field(default_factory=list)
+    # every junction passage: command, span (m of progress) and outcome (junctions.py)
+    junctions: list = field(default_factory=list)
 
     @property
     def score(self) -> dict:
@@ -89,6 +93,7 @@ class RouteResult:
             "infractions": [i.to_dict() for i in self.infractions],
             "departure_share": round(self.departure_share, 4),
             "situations": self.situations,
+            "junctions": self.junctions,
             "timing_s": {k: round(v, 3) for k, v in self.timing.items()},
             "ticks": self.ticks,
         }
@@ -134,9 +139,11 @@ def summarize(results: list[RouteResult]) -> dict:
         "wall_s": wall,
         "ticks": int(sum(r.timing.get("ticks", 0) for r in results)),
         "departure_share": _finite_mean([r.departure_share for r in results]),
+        "turns": turn_counts([r.junctions for r in results]),  # junction passages per command
         # per route, what a paired comparison of two runs reads (closed_loop.compare), without the ticks
         "per_route": {
-            r.route: {**{k: round(v, 4) for k, v in r.score.items()}, "end": r.end} for r in results
+            r.route: {**{k: round(v, 4) for k, v in r.score.items()}, "end": r.end, "junctions": r.junctions}
+            for r in results
         },
         "timing_s": {
             k: sum(r.timing.get(k, 0.0) for r in results)
