@@ -11,7 +11,8 @@ A row may name `records:` instead, one per training seed (seed order); the table
 (each seed's DS, mean ± std of DS, RC, penalty and the share outside lanes, infractions per km over
 the seeds' pooled distance, route ends summed), and `compare:` entries (`{a: <row>, b: <row>}`) print
 a − b paired by (seed, route) with the two-level bootstrap of `scripts/closed_loop_compare.py`. A
-seed-free agent (constant velocity) lists its one record once per seed.
+seed-free agent (constant velocity) lists its one record once per seed. Records that score junction
+passages (`turns`) add their table: in lane over reached per command, summed over the seeds.
 
 A manifest of `kind: open_loop` names train or eval records (`record.json` of `train.py` /
 `eval.py`) instead: each row `records:` (one per seed) and the `metrics:` prefix it reads
@@ -103,6 +104,37 @@ def seeds_table(rows: dict) -> str:
             + " | ".join(f"{v:.2f}" for v in per_km)
             + f" | {' / '.join(str(e) for e in ends)} |"
         )
+    return "\n".join(lines)
+
+
+def seeds_turn_table(rows: dict) -> str:
+    """Markdown: junction passages driven in lane over those reached, per command, summed over each
+    row's seeds (records from before the turn-level score hold no `turns`: "" when any lacks them)."""
+    if not all("turns" in s for seeds in rows.values() for s in seeds):
+        return ""
+    commands = list(next(iter(rows.values()))[0]["turns"])
+    head = (
+        "| agent | "
+        + " | ".join(f"{c}: in lane / reached" for c in commands)
+        + " | collided | left the lane |"
+    )
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    for name, seeds in rows.items():
+        total = {
+            c: {
+                k: sum(s["turns"][c][k] for s in seeds)
+                for k in ("in_lane", "passages", "collided", "left_lane")
+            }
+            for c in commands
+        }
+        cells = [
+            f"{t['in_lane']} / {t['passages']}"
+            + (f" ({100 * t['in_lane'] / t['passages']:.0f} %)" if t["passages"] else "")
+            for t in total.values()
+        ]
+        collided = sum(t["collided"] for t in total.values())
+        left = sum(t["left_lane"] for t in total.values())
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {collided} | {left} |")
     return "\n".join(lines)
 
 
@@ -208,6 +240,9 @@ def render(manifest: Path) -> str:
     rows = load_rows(manifest)
     if isinstance(next(iter(rows.values())), list):
         text = seeds_table(rows)
+        turns = seeds_turn_table(rows)
+        if turns:
+            text += "\n\nJunction passages over the seeds (uad.closed_loop.junctions):\n\n" + turns
         if spec.get("compare"):
             text += "\n\nPaired by (training seed, route), 95 % two-level bootstrap:\n\n"
             text += compare_lines(manifest, rows, spec["compare"])

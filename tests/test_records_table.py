@@ -87,6 +87,30 @@ def test_a_manifest_over_seeds_gives_mean_std_and_the_paired_interval(tmp_path):
     assert "- UAD − CV: DS +32.50 [" in text and "(per seed +30.00, +35.00)" in text
 
 
+def test_a_seeds_manifest_sums_junction_passages_when_every_record_scores_them(tmp_path):
+    from uad.closed_loop.junctions import turn_counts
+
+    left_in, left_out = {"command": "left", "outcome": "in_lane"}, {"command": "left", "outcome": "left_lane"}
+    right_hit = {"command": "right", "outcome": "collided"}
+    paths = [_record(tmp_path / f"uad{k}.json", "uad", {"r1": 50.0}) for k in (1, 2)]
+    for path, passages in zip(paths, [[left_in, right_hit], [left_in, left_out]]):
+        data = json.loads(open(path).read())
+        data["metrics"]["uad"]["turns"] = turn_counts([passages])
+        open(path, "w").write(json.dumps(data))
+    manifest = tmp_path / "m.yaml"
+    manifest.write_text(f"rows:\n  - {{name: UAD, agent: uad, records: [{paths[0]}, {paths[1]}]}}\n")
+    text = script["render"](manifest)
+    assert (
+        "| agent | right: in lane / reached | left: in lane / reached | straight: in lane / reached |" in text
+    )
+    assert "| UAD | 0 / 1 (0 %) | 2 / 3 (67 %) | 0 / 0 | 1 | 1 |" in text
+    plain = tmp_path / "plain.json"
+    manifest.write_text(
+        f"rows:\n  - {{name: UAD, agent: uad, records: [{paths[0]}, {_record(plain, 'uad', {'r1': 5.0})}]}}\n"
+    )
+    assert "Junction passages" not in script["render"](manifest)  # a record from before the turn score
+
+
 def test_bad_seed_manifests_are_named(tmp_path):
     a = _record(tmp_path / "a.json", "uad", {"r1": 50.0})
     other_routes = _record(tmp_path / "b.json", "uad", {"x9": 50.0})
