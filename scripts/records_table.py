@@ -21,6 +21,11 @@ A manifest of `kind: open_loop` names train or eval records (`record.json` of `t
 which train records before 2026-12-22 hold the averages only), printed as L2 and collision per horizon (or the manifest's `columns:`, e.g. `[l2_avg, col_avg]`), mean ± std over the
 seeds; a metric a source cannot have (null in the record) is "n/a".
 
+A manifest of `kind: rank_correlation` pairs, per checkpoint, an open-loop record (`open_loop:`, its
+`metrics:` prefix as above) with a closed-loop one (`closed_loop:`, `agent:` uad by default): the table
+of L2, collision and DS, and Spearman's rho of each open-loop metric with DS over the checkpoints, with
+a bootstrap interval (`uad.metrics.rank_correlation`).
+
 The docs quote the output verbatim after a `<!-- records: <manifest> -->` line;
 `tests/test_records_table.py` checks it.
 """
@@ -219,6 +224,37 @@ def open_loop_table(rows: dict, columns: list) -> str:
     return "\n".join(lines)
 
 
+def rank_correlation_table(manifest: Path, spec: dict) -> str:
+    """Markdown: each checkpoint's open-loop L2 / collision beside its DS, then Spearman's rho of each
+    open-loop metric with DS over the checkpoints, with its bootstrap interval."""
+    from uad.metrics.rank_correlation import rank_correlation
+
+    points = []
+    for i, row in enumerate(spec.get("rows") or []):
+        missing = {"name", "open_loop", "closed_loop"} - set(row)
+        if missing:
+            raise KeyError(f"{manifest}: row {i} lacks {sorted(missing)}")
+        prefix = row.get("metrics", "eval/noavg")
+        path = REPO / row["open_loop"]
+        if not path.is_file():
+            raise FileNotFoundError(f"{manifest}: row {row['name']!r}: no record {path}")
+        metrics = json.loads(path.read_text())["metrics"]
+        absent = [f"{prefix}/{k}" for k in ("l2_avg", "col_avg") if f"{prefix}/{k}" not in metrics]
+        if absent:
+            raise KeyError(f"{manifest}: row {row['name']!r}: {path} has no {absent[0]}")
+        ds = _summary(manifest, {**row, "agent": row.get("agent", "uad")}, row["closed_loop"])["ds"]
+        points.append((row["name"], metrics[f"{prefix}/l2_avg"], metrics[f"{prefix}/col_avg"], ds))
+    if not points:
+        raise ValueError(f"{manifest}: no rows")
+    lines = ["| checkpoint | open-loop L2 Avg (m) | open-loop Col. Avg (%) | DS |", "|---|---:|---:|---:|"]
+    lines += [f"| {name} | {l2:.2f} | {col:.2f} | {ds:.1f} |" for name, l2, col, ds in points]
+    _, l2, col, ds = (np.array(v) for v in zip(*points))
+    lines.append("\nSpearman's rho with DS over the checkpoints, 95 % bootstrap over them:\n")
+    for title, values in (("open-loop L2 Avg", l2), ("open-loop Col. Avg", col)):
+        lines.append(f"- {title}: {rank_correlation(values, ds).cell()}")
+    return "\n".join(lines)
+
+
 def pooled_line(rows: dict) -> str:
     """Mean DS over every route of the rows, and the routes short of DS 100 with their end."""
     routes = {name: r for s in rows.values() for name, r in s["per_route"].items()}
@@ -235,8 +271,12 @@ def render(manifest: Path) -> str:
     if kind == "open_loop":
         columns = open_loop_columns(manifest, spec)
         return open_loop_table(open_loop_rows(manifest, spec, columns), columns)
+    if kind == "rank_correlation":
+        return rank_correlation_table(manifest, spec)
     if kind != "closed_loop":
-        raise ValueError(f"{manifest}: kind={kind!r} must be closed_loop (the default) or open_loop")
+        raise ValueError(
+            f"{manifest}: kind={kind!r} must be closed_loop (the default), open_loop or rank_correlation"
+        )
     rows = load_rows(manifest)
     if isinstance(next(iter(rows.values())), list):
         text = seeds_table(rows)

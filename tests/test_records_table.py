@@ -163,3 +163,26 @@ def test_bad_open_loop_manifests_are_named(tmp_path):
         "kind: closed_lop\nrows: []\n": "kind='closed_lop' must be",
     }
     each_manifest_fails(tmp_path, cases, script["render"])
+
+
+def test_a_rank_correlation_manifest_pairs_open_and_closed_loop_records(tmp_path):
+    rows = []
+    for k, (l2, col, ds) in enumerate(
+        [(0.8, 0.3, 60.0), (0.9, 0.5, 50.0), (1.0, 0.4, 40.0), (1.1, 0.6, 45.0)]
+    ):
+        _train_record(tmp_path / f"t{k}.json", l2, col)
+        closed = _record(tmp_path / f"c{k}.json", "uad", {"r1": ds})
+        rows.append(f"  - {{name: ck{k}, open_loop: {tmp_path / f't{k}.json'}, closed_loop: {closed}}}")
+    manifest = tmp_path / "m.yaml"
+    manifest.write_text("kind: rank_correlation\nrows:\n" + "\n".join(rows) + "\n")
+    text = script["render"](manifest)
+    assert "| ck0 | 0.80 | 0.30 | 60.0 |" in text and "| ck3 | 1.10 | 0.60 | 45.0 |" in text
+    # ranks of L2 1 2 3 4 against DS 4 3 1 2: rho = 1 - 6 * (9 + 1 + 4 + 4) / 60 = -0.8
+    assert "- open-loop L2 Avg: -0.80 [" in text and "(n = 4)" in text
+    cases = {
+        "kind: rank_correlation\nrows:\n  - {name: a, open_loop: x.json}\n": r"row 0 lacks \['closed_loop'\]",
+        f"kind: rank_correlation\nrows:\n  - {{name: a, open_loop: {tmp_path / 't0.json'}, metrics: eval/avg, closed_loop: x}}\n":
+            "has no eval/avg/l2_avg",
+        "kind: rank_correlation\nrows: []\n": "no rows",
+    }  # fmt: skip
+    each_manifest_fails(tmp_path, cases, script["render"])
