@@ -40,7 +40,7 @@ import numpy as np
 import yaml
 
 from uad.closed_loop.compare import compare_routes
-from uad.closed_loop.report import PER_KM, summary_table
+from uad.closed_loop.report import PER_KM, summary_table, table_head
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -93,7 +93,7 @@ def seeds_table(rows: dict) -> str:
         + " | ".join(t for _, t in PER_KM)
         + " | completed / blocked / timeout / deviated |"
     )
-    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    lines = table_head(head)
     for name, seeds in rows.items():
         km = sum(s["km"] for s in seeds)
         per_km = [sum(s["counts"][k] for s in seeds) / max(km, 1e-9) for k, _ in PER_KM]
@@ -123,7 +123,7 @@ def seeds_turn_table(rows: dict) -> str:
         + " | ".join(f"{c}: in lane / reached" for c in commands)
         + " | collided | left the lane |"
     )
-    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    lines = table_head(head)
     for name, seeds in rows.items():
         total = {
             c: {
@@ -191,23 +191,26 @@ def open_loop_rows(manifest: Path, spec: dict, columns: list) -> dict:
         missing = {"name", "records"} - set(row)
         if missing:
             raise KeyError(f"{manifest}: row {i} lacks {sorted(missing)}")
-        prefix = row.get("metrics", "eval/noavg")
-        seeds = []
-        for record in row["records"]:
-            path = REPO / record
-            if not path.is_file():
-                raise FileNotFoundError(f"{manifest}: row {row['name']!r}: no record {path}")
-            data = json.loads(path.read_text())
-            if data.get("kind") not in ("train", "eval"):
-                raise ValueError(f"{manifest}: row {row['name']!r}: {path} is no train or eval record")
-            absent = [f"{prefix}/{k}" for k, _ in columns if f"{prefix}/{k}" not in data["metrics"]]
-            if absent:
-                raise KeyError(f"{manifest}: row {row['name']!r}: {path} has no {absent[0]}")
-            seeds.append({k: data["metrics"][f"{prefix}/{k}"] for k, _ in columns})
-        rows[row["name"]] = seeds
+        keys = [k for k, _ in columns]
+        rows[row["name"]] = [_open_loop_metrics(manifest, row, record, keys) for record in row["records"]]
     if not rows:
         raise ValueError(f"{manifest}: no rows")
     return rows
+
+
+def _open_loop_metrics(manifest: Path, row: dict, record: str, keys: list) -> dict:
+    """{key: value or None} of a train or eval record under the row's `metrics:` prefix."""
+    prefix = row.get("metrics", "eval/noavg")
+    path = REPO / record
+    if not path.is_file():
+        raise FileNotFoundError(f"{manifest}: row {row['name']!r}: no record {path}")
+    data = json.loads(path.read_text())
+    if data.get("kind") not in ("train", "eval"):
+        raise ValueError(f"{manifest}: row {row['name']!r}: {path} is no train or eval record")
+    absent = [f"{prefix}/{k}" for k in keys if f"{prefix}/{k}" not in data["metrics"]]
+    if absent:
+        raise KeyError(f"{manifest}: row {row['name']!r}: {path} has no {absent[0]}")
+    return {k: data["metrics"][f"{prefix}/{k}"] for k in keys}
 
 
 def open_loop_table(rows: dict, columns: list) -> str:
@@ -234,16 +237,9 @@ def rank_correlation_table(manifest: Path, spec: dict) -> str:
         missing = {"name", "open_loop", "closed_loop"} - set(row)
         if missing:
             raise KeyError(f"{manifest}: row {i} lacks {sorted(missing)}")
-        prefix = row.get("metrics", "eval/noavg")
-        path = REPO / row["open_loop"]
-        if not path.is_file():
-            raise FileNotFoundError(f"{manifest}: row {row['name']!r}: no record {path}")
-        metrics = json.loads(path.read_text())["metrics"]
-        absent = [f"{prefix}/{k}" for k in ("l2_avg", "col_avg") if f"{prefix}/{k}" not in metrics]
-        if absent:
-            raise KeyError(f"{manifest}: row {row['name']!r}: {path} has no {absent[0]}")
+        metrics = _open_loop_metrics(manifest, row, row["open_loop"], ["l2_avg", "col_avg"])
         ds = _summary(manifest, {**row, "agent": row.get("agent", "uad")}, row["closed_loop"])["ds"]
-        points.append((row["name"], metrics[f"{prefix}/l2_avg"], metrics[f"{prefix}/col_avg"], ds))
+        points.append((row["name"], metrics["l2_avg"], metrics["col_avg"], ds))
     if not points:
         raise ValueError(f"{manifest}: no rows")
     lines = ["| checkpoint | open-loop L2 Avg (m) | open-loop Col. Avg (%) | DS |", "|---|---:|---:|---:|"]

@@ -40,6 +40,11 @@ def benchmark_line(summary: dict) -> str:
     )
 
 
+def table_head(head: str) -> list[str]:
+    """A Markdown table's header line and its rule, as many columns as the header has."""
+    return [head, "|" + "---|" * (head.count("|") - 1)]
+
+
 def summary_table(summaries: dict, titles: dict | None = None) -> str:
     """Markdown: one row per agent (in the given order)."""
     titles = titles or {}
@@ -48,7 +53,7 @@ def summary_table(summaries: dict, titles: dict | None = None) -> str:
         + " | ".join(t for _, t in PER_KM)
         + " | completed / blocked / timeout / deviated | km | sim s | wall s |"
     )
-    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    lines = table_head(head)
     for name, s in summaries.items():
         e = s["ends"]
         lines.append(
@@ -70,7 +75,7 @@ def turn_table(summaries: dict, titles: dict | None = None) -> str:
         + " | ".join(o.replace("_", " ") for o in OUTCOMES[1:])
         + " | success |"
     )
-    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    lines = table_head(head)
     for name, s in summaries.items():
         for command, c in s["turns"].items():
             rate = "n/a" if not c["passages"] else f"{100 * c['success']:.0f} % of {c['passages']}"
