@@ -120,9 +120,16 @@ class PlannerConfig:
     # imitation weight of a sample = 1 + this x its prior residual (metres of mean L2 between the expert's
     # future and the prior's plan); 0 = every sample alike (the paper's L_imi). Needs a prior.
     prior_residual_weight: float = 0.0
+    # hidden activation of the planner's MLPs: relu (UniAD's PlanHead) or leaky_relu, whose units keep a
+    # gradient below zero and so cannot die (a ReLU head behind a zero-init last layer can: docs/closed_loop.md)
+    activation: str = "relu"
 
     def __post_init__(self):
         from uad.model.plan_prior import PRIORS
+        from uad.model.planner import ACTIVATIONS
+
+        if self.activation not in ACTIVATIONS:
+            raise ValueError(f"model.planner.activation={self.activation!r} must be one of {tuple(ACTIVATIONS)}")
 
         if self.prior is not None and self.prior not in PRIORS:
             raise ValueError(f"model.planner.prior={self.prior!r} must be null or one of {PRIORS}")

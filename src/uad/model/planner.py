@@ -9,6 +9,8 @@ is divided by fixed scales first (`EGO_STATUS_SCALE`: inputs of order one learn 
 direction-aware views) is added to the ego queries, so a rotated view is not a guessing game.
 With `target_point`, an embedding of the route's target point (planning frame, divided by
 `TARGET_POINT_SCALE`) is fused the same way as ego status (off by default: not the paper's input).
+`planner.activation=leaky_relu` swaps every ReLU of these MLPs for a leaky one: behind a plan prior the
+last layer starts at zero, and the ReLU units of the regression MLP then die within a few hundred steps.
 """
 
 from __future__ import annotations
@@ -22,6 +24,8 @@ from uad.model.can_bus import EGO_STATUS_SCALE
 from uad.model.config import PlannerConfig
 
 NUM_COMMANDS = 3
+# model.planner.activation -> the hidden activation of every planner MLP
+ACTIVATIONS = {"relu": nn.ReLU, "leaky_relu": nn.LeakyReLU}
 TARGET_POINT_SCALE = 20.0  # m: the default look-ahead (uad.data.synthetic.target_point), inputs of order one
 
 
@@ -38,6 +42,7 @@ class Planner(nn.Module):
         target_point: bool = False,
     ):
         super().__init__()
+        act = ACTIVATIONS[cfg.activation]
         self.ego_queries = nn.Parameter(torch.randn(steps, channels) * 0.02)
         self.heading_embed = nn.Linear(2, channels) if heading_token else None
         self.register_buffer("ego_scale", torch.tensor(EGO_STATUS_SCALE), persistent=False)
@@ -47,21 +52,21 @@ class Planner(nn.Module):
         self.ego_embed = (
             nn.Sequential(
                 nn.Linear(len(EGO_STATUS_FIELDS), channels),
-                nn.ReLU(inplace=True),
+                act(inplace=True),
                 nn.Linear(channels, channels),
             )
             if use_ego_status
             else None
         )
         self.target_embed = (
-            nn.Sequential(nn.Linear(2, channels), nn.ReLU(inplace=True), nn.Linear(channels, channels))
+            nn.Sequential(nn.Linear(2, channels), act(inplace=True), nn.Linear(channels, channels))
             if target_point
             else None
         )
         fused = channels * (2 + int(use_ego_status) + int(target_point))
-        self.fuser = nn.Sequential(nn.Linear(fused, channels), nn.LayerNorm(channels), nn.ReLU(inplace=True))
+        self.fuser = nn.Sequential(nn.Linear(fused, channels), nn.LayerNorm(channels), act(inplace=True))
         self.regression = nn.Sequential(
-            nn.Linear(channels, channels), nn.ReLU(inplace=True), nn.Linear(channels, 2)
+            nn.Linear(channels, channels), act(inplace=True), nn.Linear(channels, 2)
         )
         if zero_init:  # a correction to a prior plan starts at zero: training starts from the prior
             nn.init.zeros_(self.regression[-1].weight)
