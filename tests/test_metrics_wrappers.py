@@ -69,6 +69,11 @@ WORKER_SRC = DATA_SRC + textwrap.dedent(
     if fabric.global_rank == 0:
         with open(sys.argv[1], "w") as f:
             json.dump(result, f)
+    # both ranks leave together and close the gloo group themselves: a rank that exits with the
+    # group open can abort at interpreter teardown ("terminate called without an active exception")
+    fabric.barrier()
+    import torch.distributed
+    torch.distributed.destroy_process_group()
     """
 )
 

@@ -168,3 +168,47 @@ def test_prior_residual_weight_needs_a_prior_and_a_sign():
                 planner={"heads": 2, "prior": "ego_state_mlp", "prior_residual_weight": -1.0},
             )
         )
+
+
+def test_planner_activation_is_checked_and_a_leaky_head_cannot_die():
+    with pytest.raises(ValueError, match=r"model.planner.activation='gelu' must be one of \('relu', 'leaky_relu'\)"):
+        UAD(toy_config(planner={"heads": 2, "activation": "gelu"}))
+    batch = example_batch(batch_size=2, image_hw=(64, 112), bev_size=20, seed=4)
+    grads = {}
+    for activation in ("relu", "leaky_relu"):
+        torch.manual_seed(0)
+        model = UAD(toy_config(use_ego_status=True, planner={"heads": 2, "activation": activation}))
+        hidden, last = model.planner.regression[0], model.planner.regression[-1]
+        with torch.no_grad():  # every hidden unit below zero on every input: a dead ReLU layer
+            hidden.bias.fill_(-1e3)
+            last.weight.fill_(0.1)
+        model.train()(batch)["traj"].sum().backward()
+        grads[activation] = hidden.weight.grad.abs().sum()
+    assert grads["relu"] == 0  # a dead ReLU unit gets no gradient, so it never comes back
+    assert grads["leaky_relu"] > 0  # a leaky one still does
+
+
+def test_head_activity_measures_the_correction_and_the_live_units(fitted):
+    from uad.model.head_activity import head_activity
+
+    model, _ = fitted
+    model.eval()
+    batches = [example_batch(batch_size=2, image_hw=(64, 112), bev_size=20, seed=s) for s in (4, 5)]
+    start = head_activity(model, batches)  # the last layer starts at zero: the plan is the prior's
+    assert start["samples"] == 4 and start["correction_m"] == 0 and start["correction_std_m"] == 0
+    assert 0 < start["hidden_live"] <= 1
+    hidden, last = model.planner.regression[0], model.planner.regression[-1]
+    saved = {k: v.clone() for k, v in model.planner.regression.state_dict().items()}
+    try:
+        with torch.no_grad():
+            last.bias.fill_(0.5)  # a constant correction: every step moves 0.5 m along x and y
+            hidden.bias.fill_(-1e3)  # with no live unit
+        dead = head_activity(model, batches)
+        steps = torch.arange(1, model.config.num_steps + 1, dtype=torch.float32)
+        assert dead["hidden_live"] == 0
+        assert dead["correction_m"] == pytest.approx(float((steps * 0.5 * math.sqrt(2)).mean()), rel=1e-5)
+        assert dead["correction_std_m"] == pytest.approx(0, abs=1e-5)
+    finally:
+        model.planner.regression.load_state_dict(saved)
+    with pytest.raises(ValueError, match="head_activity: no batches"):
+        head_activity(model, [])

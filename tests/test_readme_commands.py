@@ -37,6 +37,7 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `python scripts/data_stats.py --split train --recovery 48` | tests/test_driven_data.py::test_data_stats_shows_how_far_recovery_samples_lie_from_the_lane |
 | `python scripts/records_table.py docs/results/records/<table>.yaml` | tests/test_records_table.py::test_there_are_manifests_and_the_command_prints_them |
 | `python scripts/closed_loop_compare.py --a <run dirs, seeds 1..n> --b <run dirs, same seeds>` | tests/test_closed_loop_compare.py::test_script_prints_the_table |
+| `python scripts/plan_head_units.py <run dir> [<run dir> ...]` | test_plan_head_units_reads_a_toy_run_dir |
 | `python scripts/carla_collect.py out=/data/carla_logs [town=Town05 episodes=10]` | test_carla_collect_prints_its_config_and_names_a_missing_server, tests/test_carla_collect.py::test_callback_readings_become_a_raw_log_the_data_source_reads |
 | `scripts/carla_town05.sh <ckpt or run dir> short` | tests/test_carla_parts.py::test_town05_script_checks_its_setup_and_builds_the_leaderboard_command, tests/test_carla_agent.py::test_the_leaderboard_loads_the_agent_file_by_path |
 
@@ -211,6 +212,18 @@ def test_closed_loop_drives_a_toy_run_dir(synthetic_run, tmp_path):
     assert json.loads(route.read_text())["ticks"], "the checkpoint planned no tick"
     record = json.loads((out / "closed_loop" / "record.json").read_text())
     assert record["kind"] == "closed_loop" and str(run_dir) in log
+
+
+@pytest.mark.slow
+def test_plan_head_units_reads_a_toy_run_dir(synthetic_run):
+    """`python scripts/plan_head_units.py <run dir>`: the run's checkpoint and val batch give a table
+    row; `make train`'s recipe has no plan prior, so its correction is "n/a", not a number."""
+    _, run_dir, _ = synthetic_run
+    log = ok(run_script(["scripts/plan_head_units.py", str(run_dir), "--batches", "1"], REPO))
+    (row,) = [line for line in log.splitlines() if line.startswith(f"| {run_dir} |")]
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    assert cells[1:4] == ["relu", "–", "1"], row  # activation, prior, samples (one val sample)
+    assert 0 <= float(cells[4].rstrip("%")) <= 100 and cells[5:] == ["n/a", "n/a"], row
 
 
 @pytest.mark.slow

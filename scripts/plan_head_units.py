@@ -1,0 +1,64 @@
+"""How much each checkpoint's plan head does (`uad.model.head_activity`):
+
+    python scripts/plan_head_units.py <run dir> [<run dir> ...] [--split val] [--batches 8]
+
+For each training run: its data config (`config_resolved.yaml`) gives the split's first batches, its
+last checkpoint the model; prints the share of live hidden units of the regression MLP and, with a
+plan prior, the mean and spread over samples of the correction to the prior's plan (metres).
+"""
+
+from __future__ import annotations
+
+import argparse
+from itertools import islice
+from pathlib import Path
+
+from hydra.utils import instantiate
+from omegaconf import OmegaConf
+
+from uad.closed_loop.agents.uad import UADAgent
+from uad.model.head_activity import head_activity
+
+
+def run_activity(run_dir: Path, split: str, batches: int) -> dict:
+    config = run_dir / "config_resolved.yaml"
+    if not config.is_file():
+        raise FileNotFoundError(f"{run_dir}: no config_resolved.yaml (not a train.py run directory?)")
+    cfg = OmegaConf.load(config)
+    datamodule = instantiate(cfg.data)
+    datamodule.setup("validate" if split == "val" else "test")
+    loader = datamodule.val_dataloader() if split == "val" else datamodule.test_dataloader()
+    model = UADAgent(str(run_dir)).model  # loaded as the closed-loop agent loads it, in eval mode
+    return {
+        "activation": model.config.planner.activation,
+        "prior": model.config.planner.prior,
+        **head_activity(model, islice(loader, batches)),
+    }
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("runs", nargs="+", type=Path, help="train.py run directories")
+    parser.add_argument("--split", choices=["val", "test"], default="val")
+    parser.add_argument("--batches", type=int, default=8, help="the split's first batches measured")
+    args = parser.parse_args(argv)
+    print(
+        "| run | activation | prior | samples | live hidden units | correction (m) | its spread over samples (m) |"
+    )
+    print("|---|---|---|---:|---:|---:|---:|")
+    for run in args.runs:
+        a = run_activity(run, args.split, args.batches)
+
+        def metres(key):
+            return "n/a" if a[key] is None else f"{a[key]:.3f}"
+
+        print(
+            f"| {run} | {a['activation']} | {a['prior'] or '–'} | {a['samples']} | {a['hidden_live']:.0%} | "
+            f"{metres('correction_m')} | {metres('correction_std_m')} |"
+        )
+
+
+if __name__ == "__main__":
+    main()
