@@ -50,13 +50,10 @@ def main(argv=None) -> None:
     print("|---|---|---|---:|---:|---:|---:|")
     for run in args.runs:
         a = run_activity(run, args.split, args.batches)
-
-        def metres(key):
-            return "n/a" if a[key] is None else f"{a[key]:.3f}"
-
+        metres = {k: "n/a" if a[k] is None else f"{a[k]:.3f}" for k in ("correction_m", "correction_std_m")}
         print(
             f"| {run} | {a['activation']} | {a['prior'] or '–'} | {a['samples']} | {a['hidden_live']:.0%} | "
-            f"{metres('correction_m')} | {metres('correction_std_m')} |"
+            f"{metres['correction_m']} | {metres['correction_std_m']} |"
         )
 
 

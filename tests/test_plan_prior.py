@@ -171,7 +171,9 @@ def test_prior_residual_weight_needs_a_prior_and_a_sign():
 
 
 def test_planner_activation_is_checked_and_a_leaky_head_cannot_die():
-    with pytest.raises(ValueError, match=r"model.planner.activation='gelu' must be one of \('relu', 'leaky_relu'\)"):
+    with pytest.raises(
+        ValueError, match=r"model.planner.activation='gelu' must be one of \('relu', 'leaky_relu'\)"
+    ):
         UAD(toy_config(planner={"heads": 2, "activation": "gelu"}))
     batch = example_batch(batch_size=2, image_hw=(64, 112), bev_size=20, seed=4)
     grads = {}

@@ -129,7 +129,9 @@ class PlannerConfig:
         from uad.model.planner import ACTIVATIONS
 
         if self.activation not in ACTIVATIONS:
-            raise ValueError(f"model.planner.activation={self.activation!r} must be one of {tuple(ACTIVATIONS)}")
+            raise ValueError(
+                f"model.planner.activation={self.activation!r} must be one of {tuple(ACTIVATIONS)}"
+            )
 
         if self.prior is not None and self.prior not in PRIORS:
             raise ValueError(f"model.planner.prior={self.prior!r} must be null or one of {PRIORS}")
