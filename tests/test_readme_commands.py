@@ -38,6 +38,7 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `python scripts/records_table.py docs/results/records/<table>.yaml` | tests/test_records_table.py::test_there_are_manifests_and_the_command_prints_them |
 | `python scripts/closed_loop_compare.py --a <run dirs, seeds 1..n> --b <run dirs, same seeds>` | tests/test_closed_loop_compare.py::test_script_prints_the_table |
 | `python scripts/plan_head_units.py <run dir> [<run dir> ...]` | test_plan_head_units_reads_a_toy_run_dir |
+| `python scripts/collision_approach.py <closed-loop run dir> [...]` | tests/test_collision_approach.py::test_script_counts_the_collisions_of_the_runs |
 | `python scripts/carla_collect.py out=/data/carla_logs [town=Town05 episodes=10]` | test_carla_collect_prints_its_config_and_names_a_missing_server, tests/test_carla_collect.py::test_callback_readings_become_a_raw_log_the_data_source_reads |
 | `scripts/carla_town05.sh <ckpt or run dir> short` | tests/test_carla_parts.py::test_town05_script_checks_its_setup_and_builds_the_leaderboard_command, tests/test_carla_agent.py::test_the_leaderboard_loads_the_agent_file_by_path |
 
