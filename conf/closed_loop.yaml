@@ -16,7 +16,7 @@ train_run: "**"           # with ckpt_path=last: the training run_name to look i
 # or all (the expert, every baseline and, with a checkpoint, uad)
 agent: all
 routes: default           # a key of route_sets below
-seed: 0                   # the learned baselines' fit and torch; the routes themselves are fixed by route_sets
+seed: null                # the learned baselines' fit and torch; null = the checkpoint's training seed (0 without one); the routes are fixed by route_sets
 queue_length: 2           # frames per batch for a checkpoint whose run dir has no config_resolved.yaml
 animate: true             # one GIF per agent and route
 workers: 1                # routes driven in parallel worker processes (the same results as 1)

@@ -9,7 +9,7 @@ from PIL import Image
 
 from test_closed_loop_town import tiny_checkpoint
 from train_helpers import compose_cfg
-from uad.closed_loop.app import closed_loop_after_fit, run_closed_loop
+from uad.closed_loop.app import closed_loop_after_fit, drive_seed, run_closed_loop
 
 
 @pytest.mark.slow
@@ -51,3 +51,15 @@ def test_train_hook_logs_closed_loop_metrics(tmp_path):
     logged = (tmp_path / "logs" / "csv" / "version_0" / "metrics.csv").read_text()
     assert "closed_loop/ds" in logged
     assert len(list((tmp_path / "closed_loop" / "uad").glob("*.json"))) == 1
+
+
+def test_drive_seed_is_the_given_one_else_the_checkpoints_training_seed(tmp_path):
+    run = tmp_path / "run"
+    (run / "checkpoints").mkdir(parents=True)
+    ckpt = run / "checkpoints" / "last.ckpt"
+    ckpt.write_bytes(b"")
+    assert drive_seed(None, None) == 0  # no checkpoint: the baselines' default seed
+    assert drive_seed(None, str(ckpt)) == 0  # a run without config_resolved.yaml
+    (run / "config_resolved.yaml").write_text("seed: 3\n")
+    assert drive_seed(None, str(ckpt)) == 3  # fitted as its training run fitted them
+    assert drive_seed(7, str(ckpt)) == 7  # an explicit seed= wins

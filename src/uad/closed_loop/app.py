@@ -30,12 +30,25 @@ def route_set(cfg: DictConfig) -> list:
     return build_route_set(RouteSetConfig(**sets[cfg.routes]))
 
 
+def drive_seed(seed, ckpt: str | None) -> int:
+    """`seed`, or where it is null the seed of the checkpoint's training run (its config_resolved.yaml),
+    so that the baselines beside a checkpoint are fitted as its run fitted them; 0 without either."""
+    if seed is not None:
+        return int(seed)
+    config = run_dir_of(ckpt) / "config_resolved.yaml" if ckpt else None
+    if config is None or not config.is_file():
+        return 0
+    trained = OmegaConf.load(config).get("seed")
+    return 0 if trained is None else int(trained)
+
+
 def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None, log=print) -> dict:
     """Run the configured agents on the configured routes; returns {agent: summary}."""
-    torch.manual_seed(int(cfg.seed))
     ckpt = ckpt_path or resolve_ckpt_path(
         cfg.ckpt_path, cfg.paths.log_dir, "train", cfg.get("train_run", "**")
     )
+    seed = drive_seed(cfg.seed, ckpt)
+    torch.manual_seed(seed)
     names = agent_names(
         OmegaConf.to_container(cfg.agent) if OmegaConf.is_list(cfg.agent) else cfg.agent, ckpt is not None
     )
@@ -54,7 +67,7 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
         log(f"fitting the non-visual baselines on {where} ...")
         return fit_inputs(fit.split, fit.get("num_scenes"), run)
 
-    agents = build_agents(names, ckpt, int(cfg.seed), fitted, int(cfg.queue_length), fit_target_distance(run))
+    agents = build_agents(names, ckpt, seed, fitted, int(cfg.queue_length), fit_target_distance(run))
     routes = route_set(cfg)
     sim = ClosedLoopConfig.from_dict(OmegaConf.to_container(cfg.sim, resolve=True))
     out = Path(out_dir or cfg.paths.output_dir) / "closed_loop"
@@ -80,7 +93,7 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
         out,
         "closed_loop",
         summaries,
-        seed=int(cfg.seed),
+        seed=seed,
         checkpoint=ckpt,
         routes=cfg.routes,
         route_set=OmegaConf.to_container(cfg.route_sets[cfg.routes], resolve=True),
