@@ -38,6 +38,7 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `python scripts/records_table.py docs/results/records/<table>.yaml` | tests/test_records_table.py::test_there_are_manifests_and_the_command_prints_them |
 | `python scripts/closed_loop_compare.py --a <run dirs, seeds 1..n> --b <run dirs, same seeds>` | tests/test_closed_loop_compare.py::test_script_prints_the_table |
 | `python scripts/plan_head_units.py <run dir> [<run dir> ...]` | test_plan_head_units_reads_a_toy_run_dir |
+| `python scripts/residual_probe.py <run dir>` | test_residual_probe_reads_a_toy_run_dir |
 | `python scripts/collision_approach.py <closed-loop run dir> [...]` | tests/test_collision_approach.py::test_script_counts_the_collisions_of_the_runs |
 | `python scripts/carla_collect.py out=/data/carla_logs [town=Town05 episodes=10]` | test_carla_collect_prints_its_config_and_names_a_missing_server, tests/test_carla_collect.py::test_callback_readings_become_a_raw_log_the_data_source_reads |
 | `scripts/carla_town05.sh <ckpt or run dir> short` | tests/test_carla_parts.py::test_town05_script_checks_its_setup_and_builds_the_leaderboard_command, tests/test_carla_agent.py::test_the_leaderboard_loads_the_agent_file_by_path |
@@ -225,6 +226,23 @@ def test_plan_head_units_reads_a_toy_run_dir(synthetic_run):
     cells = [c.strip() for c in row.strip("|").split("|")]
     assert cells[1:4] == ["relu", "–", "1"], row  # activation, prior, samples (one val sample)
     assert 0 <= float(cells[4].rstrip("%")) <= 100 and cells[5:] == ["n/a", "n/a"], row
+
+
+@pytest.mark.slow
+def test_residual_probe_reads_a_toy_run_dir(synthetic_run):
+    """`python scripts/residual_probe.py <run dir>`: the run's train and val batches give one R² row per
+    feature set (at toy size the numbers mean nothing; that they are computed is the check)."""
+    _, run_dir, _ = synthetic_run
+    args = ["scripts/residual_probe.py", str(run_dir), "--train-batches", "4", "--val-batches", "1"]
+    log = ok(run_script(args, REPO))
+    rows = [line for line in log.splitlines() if line.startswith("| ") and "R²" not in line]
+    assert [r.split("|")[1].strip() for r in rows] == [
+        "ego inputs",
+        "ego queries q",
+        "sector objectness",
+        "all three",
+    ]
+    assert all(len(r.strip("|").split("|")) == 7 for r in rows), rows
 
 
 @pytest.mark.slow
