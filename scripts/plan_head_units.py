@@ -13,22 +13,13 @@ import argparse
 from itertools import islice
 from pathlib import Path
 
-from hydra.utils import instantiate
-from omegaconf import OmegaConf
-
-from uad.closed_loop.agents.uad import UADAgent
+from uad.closed_loop.agents.uad import run_model_and_data
 from uad.model.head_activity import head_activity
 
 
 def run_activity(run_dir: Path, split: str, batches: int) -> dict:
-    config = run_dir / "config_resolved.yaml"
-    if not config.is_file():
-        raise FileNotFoundError(f"{run_dir}: no config_resolved.yaml (not a train.py run directory?)")
-    cfg = OmegaConf.load(config)
-    datamodule = instantiate(cfg.data)
-    datamodule.setup("validate" if split == "val" else "test")
+    model, datamodule = run_model_and_data(run_dir, "validate" if split == "val" else "test")
     loader = datamodule.val_dataloader() if split == "val" else datamodule.test_dataloader()
-    model = UADAgent(str(run_dir)).model  # loaded as the closed-loop agent loads it, in eval mode
     return {
         "activation": model.config.planner.activation,
         "prior": model.config.planner.prior,

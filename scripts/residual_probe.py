@@ -18,10 +18,8 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from hydra.utils import instantiate
-from omegaconf import OmegaConf
 
-from uad.closed_loop.agents.uad import UADAgent
+from uad.closed_loop.agents.uad import run_model_and_data
 from uad.data.batch import model_inputs
 from uad.metrics.ridge_probe import ridge_r2
 
@@ -60,10 +58,7 @@ def main(argv=None) -> None:
     parser.add_argument("--train-batches", type=int, default=500)
     parser.add_argument("--val-batches", type=int, default=1000)
     args = parser.parse_args(argv)
-    cfg = OmegaConf.load(args.run / "config_resolved.yaml")
-    datamodule = instantiate(cfg.data)
-    datamodule.setup("fit")
-    model = UADAgent(str(args.run)).model
+    model, datamodule = run_model_and_data(args.run, "fit")
     train = features(model, datamodule.train_dataloader(), args.train_batches)
     val = features(model, datamodule.val_dataloader(), args.val_batches)
     braking = val["braking"]

@@ -17,6 +17,7 @@ from omegaconf import DictConfig, OmegaConf
 from uad import run_record as record
 from uad.checkpoint import resolve_ckpt_path, run_dir_of
 from uad.closed_loop.agents import agent_names, build_agents, fit_inputs, fit_target_distance
+from uad.closed_loop.agents.uad import training_run_value
 from uad.closed_loop.evaluate import evaluate_agents
 from uad.closed_loop.report import benchmark_line, write_summary
 from uad.closed_loop.routes import RouteSetConfig, build_route_set
@@ -35,11 +36,7 @@ def drive_seed(seed, ckpt: str | None) -> int:
     so that the baselines beside a checkpoint are fitted as its run fitted them; 0 without either."""
     if seed is not None:
         return int(seed)
-    config = run_dir_of(ckpt) / "config_resolved.yaml" if ckpt else None
-    if config is None or not config.is_file():
-        return 0
-    trained = OmegaConf.load(config).get("seed")
-    return 0 if trained is None else int(trained)
+    return int(training_run_value(ckpt, "seed", 0)) if ckpt else 0
 
 
 def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None, log=print) -> dict:

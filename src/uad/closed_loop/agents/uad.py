@@ -21,13 +21,33 @@ from uad.data.batch import MODEL_INPUT_KEYS, model_inputs
 from uad.model.trunk_cache import TrunkCache
 
 
-def training_data_value(ckpt_path: str, key: str, default):
-    """`data.dataset.<key>` of the run that trained the checkpoint, or `default`."""
+def training_run_value(ckpt_path: str, key: str, default):
+    """The config value at dotted `key` of the run that trained the checkpoint (its
+    config_resolved.yaml), or `default` where the file or the key is missing."""
     config = run_dir_of(ckpt_path) / "config_resolved.yaml"
     if not config.is_file():
         return default
-    value = OmegaConf.select(OmegaConf.load(config), f"data.dataset.{key}")
+    value = OmegaConf.select(OmegaConf.load(config), key)
     return default if value is None else value
+
+
+def run_model_and_data(run_dir: Path, stage: str) -> tuple:
+    """A train.py run directory -> (its last checkpoint's model, loaded as the agent loads it, in eval
+    mode; its data module from config_resolved.yaml, set up for `stage`): what the diagnostic scripts
+    run a checkpoint over."""
+    from hydra.utils import instantiate
+
+    config = Path(run_dir) / "config_resolved.yaml"
+    if not config.is_file():
+        raise FileNotFoundError(f"{run_dir}: no config_resolved.yaml (not a train.py run directory?)")
+    datamodule = instantiate(OmegaConf.load(config).data)
+    datamodule.setup(stage)
+    return UADAgent(str(run_dir)).model, datamodule
+
+
+def training_data_value(ckpt_path: str, key: str, default):
+    """`data.dataset.<key>` of the run that trained the checkpoint, or `default`."""
+    return training_run_value(ckpt_path, f"data.dataset.{key}", default)
 
 
 AGENT_TRUNK_CACHE = 64  # images: a few ticks of any rig's cameras
