@@ -72,12 +72,12 @@ def test_rotated_views_rotate_the_prior_and_the_prior_never_trains(fitted):
     captured = {}
     original_plan = model.plan
 
-    def spy(queries, command, ego_status=None, heading=None, prior=None, target_point=None):
+    def spy(queries, command, ego_status=None, heading=None, prior=None, target_point=None, bev=None):
         if heading is not None:  # the three rotated views come as one batch, view after view
             n = len(heading) // 3
             for k in range(3):
                 captured[round(math.degrees(float(heading[k * n])))] = prior[k * n : (k + 1) * n]
-        return original_plan(queries, command, ego_status, heading, prior, target_point)
+        return original_plan(queries, command, ego_status, heading, prior, target_point, bev)
 
     model.plan = spy
     try:

@@ -44,6 +44,7 @@ planner:
   prior: null         # null | ego_state_mlp | target_point_mlp: plan = that frozen baseline's plan (fitted on train) + the head's correction
   prior_residual_weight: 0.0  # imitation weight 1 + this x the sample's mean L2 (m) from the prior's plan; needs a prior
   activation: relu    # relu | leaky_relu: the hidden activation of the planner's MLPs (leaky units cannot die)
+  path_read: false    # true: the head also reads F_b at the prior plan's waypoints (needs a prior; not the paper's head)
 loss:                 # weights of Eq. 7; 0 disables the term and its computation
   spat: 2.0           # angular objectness BCE
   drm: 0.1            # dreaming KL(posterior || prior)

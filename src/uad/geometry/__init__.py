@@ -12,7 +12,7 @@ from uad.geometry.driving import (
     command_from_trajectory,
     direction_labels,
 )
-from uad.geometry.grid import BevGrid, cell_centers, metric_grid, point_to_cell
+from uad.geometry.grid import BevGrid, cell_centers, features_at_points, metric_grid, point_to_cell
 from uad.geometry.raster import boundary_outline, rasterize_boxes, rasterize_polygons
 from uad.geometry.rotation import rotate_bev, rotate_points, rotation_matrix, rotation_quarter_turns
 from uad.geometry.sectors import SectorPartition, angular_labels, num_sectors, sector_of_points
@@ -29,6 +29,7 @@ __all__ = [
     "cell_centers",
     "command_from_trajectory",
     "direction_labels",
+    "features_at_points",
     "metric_grid",
     "num_sectors",
     "point_to_cell",

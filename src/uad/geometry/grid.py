@@ -54,6 +54,15 @@ def point_to_cell(xy: torch.Tensor, grid: BevGrid) -> tuple[torch.Tensor, torch.
     return row, col, inside
 
 
+def features_at_points(features: torch.Tensor, xy: torch.Tensor, grid: BevGrid) -> torch.Tensor:
+    """Bilinear read of F_b [B, C, H, W] at points [B, P, 2] metres (x, y) -> [B, P, C]; zero off the grid."""
+    norm = (xy / grid.half_range).to(features.dtype)[
+        :, None
+    ]  # (B, 1, P, 2) in [-1, 1]: x -> columns, y -> rows
+    read = torch.nn.functional.grid_sample(features, norm, align_corners=False, padding_mode="zeros")
+    return read[:, :, 0].transpose(1, 2)  # (B, P, C)
+
+
 def metric_grid() -> BevGrid:
     """The collision grid of UniAD/VAD: 200 x 200 cells of 0.5 m over [-50, 50]^2."""
     return BevGrid(size=200, half_range=50.0)

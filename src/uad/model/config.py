@@ -123,6 +123,9 @@ class PlannerConfig:
     # hidden activation of the planner's MLPs: relu (UniAD's PlanHead) or leaky_relu, whose units keep a
     # gradient below zero and so cannot die (a ReLU head behind a zero-init last layer can: docs/closed_loop.md)
     activation: str = "relu"
+    # the head also reads F_b at the prior plan's waypoints (bilinear, per step t): what lies where the
+    # prior would take the car, so an object on that path can change the plan. Needs a prior; off = the paper
+    path_read: bool = False
 
     def __post_init__(self):
         from uad.model.plan_prior import PRIORS
@@ -143,6 +146,11 @@ class PlannerConfig:
             raise ValueError(
                 f"model.planner.prior_residual_weight={self.prior_residual_weight} weighs samples by their "
                 "residual from the plan prior: it needs model.planner.prior"
+            )
+        if self.path_read and self.prior is None:
+            raise ValueError(
+                "model.planner.path_read=true reads F_b along the plan prior's waypoints: it needs "
+                "model.planner.prior"
             )
 
 

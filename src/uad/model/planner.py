@@ -9,6 +9,8 @@ is divided by fixed scales first (`EGO_STATUS_SCALE`: inputs of order one learn 
 direction-aware views) is added to the ego queries, so a rotated view is not a guessing game.
 With `target_point`, an embedding of the route's target point (planning frame, divided by
 `TARGET_POINT_SCALE`) is fused the same way as ego status (off by default: not the paper's input).
+With `planner.path_read`, step t also fuses an embedding of F_b read at the prior's waypoint t (the
+features of where the prior would take the car; off by default: not the paper's head).
 `planner.activation=leaky_relu` swaps every ReLU of these MLPs for a leaky one: behind a plan prior the
 last layer starts at zero, and the ReLU units of the regression MLP then die within a few hundred steps.
 """
@@ -63,7 +65,12 @@ class Planner(nn.Module):
             if target_point
             else None
         )
-        fused = channels * (2 + int(use_ego_status) + int(target_point))
+        self.path_embed = (
+            nn.Sequential(nn.Linear(channels, channels), act(inplace=True), nn.Linear(channels, channels))
+            if cfg.path_read
+            else None
+        )
+        fused = channels * (2 + int(use_ego_status) + int(target_point) + int(cfg.path_read))
         self.fuser = nn.Sequential(nn.Linear(fused, channels), nn.LayerNorm(channels), act(inplace=True))
         self.regression = nn.Sequential(
             nn.Linear(channels, channels), act(inplace=True), nn.Linear(channels, 2)
@@ -80,9 +87,11 @@ class Planner(nn.Module):
         ego_status: torch.Tensor | None = None,
         heading: torch.Tensor | None = None,
         target_point: torch.Tensor | None = None,
+        path_features: torch.Tensor | None = None,
     ):
         """queries [B, T, K, C] (Q_a^1..Q_a^T), command long [B], heading [B] radians (None = 0),
-        target_point [B, 2] m -> traj [B, T, 2], direction [B, T, 3] | None."""
+        target_point [B, 2] m, path_features [B, T, C] (F_b at the prior's waypoints)
+        -> traj [B, T, 2], direction [B, T, 3] | None."""
         b, t, _, c = queries.shape
         q = self.ego_queries[None].expand(b, -1, -1)  # (B, T, C)
         if self.heading_embed is not None:
@@ -99,6 +108,10 @@ class Planner(nn.Module):
             if target_point is None:
                 raise KeyError("model.use_target_point=true but the batch has no 'target_point'")
             parts.append(self.target_embed(target_point / TARGET_POINT_SCALE)[:, None].expand(b, t, c))
+        if self.path_embed is not None:
+            if path_features is None:
+                raise KeyError("model.planner.path_read=true but no path features were read (no plan prior)")
+            parts.append(self.path_embed(path_features))  # (B, T, C): step t reads waypoint t
         deltas = self.regression(self.fuser(torch.cat(parts, -1)))  # (B, T, 2) per-step displacement
         direction = None if self.direction is None else self.direction(q)
         return deltas.cumsum(1), direction

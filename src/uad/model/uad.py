@@ -20,7 +20,7 @@ import torch
 from torch import nn
 
 from uad.data.batch import model_inputs
-from uad.geometry import BevGrid, rotate_points
+from uad.geometry import BevGrid, features_at_points, rotate_points
 from uad.model import losses
 from uad.model.angular import AngularPerception, Partition
 from uad.model.backbone import Backbone
@@ -129,10 +129,16 @@ class UAD(nn.Module):
         if self.plan_prior is not None:
             self.plan_prior.fit(inputs, seed)
 
-    def plan(self, queries, command, ego_status=None, heading=None, prior=None, target_point=None) -> dict:
+    def plan(
+        self, queries, command, ego_status=None, heading=None, prior=None, target_point=None, bev=None
+    ) -> dict:
+        """bev F_b [B, C, Hb, Wb] is read at the prior's waypoints with `planner.path_read` (else unused)."""
         ego = ego_status if self.config.use_ego_status else None
         target = target_point if self.config.use_target_point else None
-        traj, direction = self.planner(queries, command, ego, heading, target)
+        path = None
+        if self.config.planner.path_read and prior is not None:
+            path = features_at_points(bev, prior.to(bev.dtype), self.grid)  # (B, T, C)
+        traj, direction = self.planner(queries, command, ego, heading, target, path)
         if prior is not None:
             traj = traj + prior.to(traj.dtype)  # (B, T, 2): the prior's plan + the head's correction
         return {"traj": traj, "direction": direction}
@@ -147,7 +153,7 @@ class UAD(nn.Module):
             "objectness": part["objectness"],
             "kl": dec["kl"],
             "kl_sum": dec["kl_sum"] if self.config.decoder.free_nats else None,
-            **self.plan(dec["queries"], command, ego_status, heading, prior, target_point),
+            **self.plan(dec["queries"], command, ego_status, heading, prior, target_point, bev),
         }
         return {k: v for k, v in out.items() if v is not None}
 
