@@ -5,7 +5,8 @@
 Runs the checkpoint over the run's train and val batches and fits ridge maps, on train, from three
 feature sets to the residual target (the expert's future minus the prior's plan; the future itself
 without a prior): the ego inputs (ego status, target point, command), the planner's ego queries after
-their attention (q, [T x C]) and the sector objectness probabilities (what the pretext sees). Prints
+their attention (q, [T x C]), the sector objectness probabilities (what the pretext sees) and F_b read
+at the prior plan's waypoints ([T x C], what `model.planner.path_read` gives the head). Prints
 val R² for each penalty, overall and on the samples where the expert brakes for an obstacle. The best
 penalty is picked on val itself, so each row is an upper bound of what a linear head could use.
 """
@@ -21,17 +22,22 @@ import torch
 
 from uad.closed_loop.agents.uad import run_model_and_data
 from uad.data.batch import model_inputs
+from uad.geometry import features_at_points
 from uad.metrics.ridge_probe import ridge_r2
 
 PENALTIES = (1.0, 10.0, 100.0, 1000.0)
+FEATURE_SETS = ("ego inputs", "ego queries q", "sector objectness", "F_b along the prior's plan")
 
 
 @torch.no_grad()
 def features(model, loader, batches: int) -> dict:
     """{set name: [N, F]} + "target" [N, 2T] + "braking" bool [N] over the loader's first batches."""
     seen = {}
-    hook = model.planner.norm.register_forward_hook(lambda m, i, o: seen.__setitem__("q", o))
-    rows = {"ego inputs": [], "ego queries q": [], "sector objectness": [], "target": [], "braking": []}
+    hooks = [
+        model.planner.norm.register_forward_hook(lambda m, i, o: seen.__setitem__("q", o)),
+        model.bev_encoder.register_forward_hook(lambda m, i, o: seen.__setitem__("bev", o)),
+    ]
+    rows = {name: [] for name in (*FEATURE_SETS, "target", "braking")}
     try:
         for batch in islice(loader, batches):
             out, x = model(batch), model_inputs(batch)
@@ -43,10 +49,14 @@ def features(model, loader, batches: int) -> dict:
             rows["ego inputs"].append(torch.cat(ego, 1))
             rows["ego queries q"].append(seen["q"].flatten(1))
             rows["sector objectness"].append(out["objectness"].sigmoid().flatten(1))
+            rows["F_b along the prior's plan"].append(
+                features_at_points(seen["bev"], prior, model.grid).flatten(1)
+            )
             rows["target"].append(((batch["gt_traj"] - prior) * mask).flatten(1))
             rows["braking"].append(torch.tensor([bool(m.get("braking", False)) for m in batch["meta"]]))
     finally:
-        hook.remove()
+        for hook in hooks:
+            hook.remove()
     return {k: torch.cat(v).numpy().astype(np.float64 if k != "braking" else bool) for k, v in rows.items()}
 
 
@@ -71,9 +81,8 @@ def main(argv=None) -> None:
         + " | braking R², best λ |"
     )
     print("|---|---:|" + "---:|" * (len(PENALTIES) + 1))
-    sets = ["ego inputs", "ego queries q", "sector objectness"]
-    for name in sets + ["all three"]:
-        pick = sets if name == "all three" else [name]
+    for name in (*FEATURE_SETS, "all"):
+        pick = FEATURE_SETS if name == "all" else [name]
         x_train, x_val = (np.concatenate([d[k] for k in pick], 1) for d in (train, val))
         scores = [ridge_r2(x_train, train["target"], x_val, val["target"], lam) for lam in PENALTIES]
         best = PENALTIES[int(np.argmax(scores))]

@@ -240,7 +240,8 @@ def test_residual_probe_reads_a_toy_run_dir(synthetic_run):
         "ego inputs",
         "ego queries q",
         "sector objectness",
-        "all three",
+        "F_b along the prior's plan",
+        "all",
     ]
     assert all(len(r.strip("|").split("|")) == 7 for r in rows), rows
 
