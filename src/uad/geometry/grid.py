@@ -56,9 +56,8 @@ def point_to_cell(xy: torch.Tensor, grid: BevGrid) -> tuple[torch.Tensor, torch.
 
 def features_at_points(features: torch.Tensor, xy: torch.Tensor, grid: BevGrid) -> torch.Tensor:
     """Bilinear read of F_b [B, C, H, W] at points [B, P, 2] metres (x, y) -> [B, P, C]; zero off the grid."""
-    norm = (xy / grid.half_range).to(features.dtype)[
-        :, None
-    ]  # (B, 1, P, 2) in [-1, 1]: x -> columns, y -> rows
+    # (B, 1, P, 2) in [-1, 1]: x indexes columns, y rows
+    norm = (xy / grid.half_range).to(features.dtype)[:, None]
     read = torch.nn.functional.grid_sample(features, norm, align_corners=False, padding_mode="zeros")
     return read[:, :, 0].transpose(1, 2)  # (B, P, C)
 

@@ -51,25 +51,18 @@ class Planner(nn.Module):
         self.attn = MaskedCrossAttention(channels, cfg.heads)
         self.norm = nn.LayerNorm(channels)
         self.command_embed = nn.Embedding(NUM_COMMANDS, channels)
-        self.ego_embed = (
-            nn.Sequential(
-                nn.Linear(len(EGO_STATUS_FIELDS), channels),
-                act(inplace=True),
-                nn.Linear(channels, channels),
+
+        def embedding(inputs: int, on: bool) -> nn.Module | None:
+            """Linear-act-Linear from `inputs` features to C: how each extra input of the head is fused."""
+            return (
+                nn.Sequential(nn.Linear(inputs, channels), act(inplace=True), nn.Linear(channels, channels))
+                if on
+                else None
             )
-            if use_ego_status
-            else None
-        )
-        self.target_embed = (
-            nn.Sequential(nn.Linear(2, channels), act(inplace=True), nn.Linear(channels, channels))
-            if target_point
-            else None
-        )
-        self.path_embed = (
-            nn.Sequential(nn.Linear(channels, channels), act(inplace=True), nn.Linear(channels, channels))
-            if cfg.path_read
-            else None
-        )
+
+        self.ego_embed = embedding(len(EGO_STATUS_FIELDS), use_ego_status)
+        self.target_embed = embedding(2, target_point)
+        self.path_embed = embedding(channels, cfg.path_read)
         fused = channels * (2 + int(use_ego_status) + int(target_point) + int(cfg.path_read))
         self.fuser = nn.Sequential(nn.Linear(fused, channels), nn.LayerNorm(channels), act(inplace=True))
         self.regression = nn.Sequential(
