@@ -18,7 +18,8 @@ A manifest of `kind: open_loop` names train or eval records (`record.json` of `t
 `eval.py`) instead: each row `records:` (one per seed) and the `metrics:` prefix it reads
 (`eval/noavg`, a train record's model under NoAvg, by default; `noavg` in an eval record;
 `[eval/]same_input_baseline/noavg` the baseline that reads the model's own non-camera inputs, of
-which train records before 2026-12-22 hold the averages only), printed as L2 and collision per horizon (or the manifest's `columns:`, e.g. `[l2_avg, col_avg]`), mean ± std over the
+which train records before 2026-12-22 hold the averages only; `[eval/]baseline/<name>/noavg` any
+evaluated baseline, in records from 2026-12-23 on), printed as L2 and collision per horizon (or the manifest's `columns:`, e.g. `[l2_avg, col_avg]`), mean ± std over the
 seeds; a metric a source cannot have (null in the record) is "n/a".
 
 A manifest of `kind: rank_correlation` pairs, per checkpoint, an open-loop record (`open_loop:`, its

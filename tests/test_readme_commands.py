@@ -185,6 +185,10 @@ def test_train_synthetic_trains_evaluates_and_prints_tables(synthetic_run):
     noavg = log.split("### NoAvg", 1)[1]
     row = next(ln for ln in noavg.splitlines() if ln.startswith(f"| {MODEL_ROW} |"))
     assert row.split("|")[5].strip() == f"{ours['noavg/l2_avg']:.2f}", row  # the "L2 (m) Avg" cell
+    # its run record keeps the model's row and each baseline's by name, as the README's tables read them
+    record = json.loads((run_dir / "record.json").read_text())["metrics"]
+    assert record["eval/noavg/l2_avg"] == ours["noavg/l2_avg"]
+    assert record["eval/baseline/mean_trajectory/noavg/l2_avg"] == evaluation.rows[baseline]["noavg/l2_avg"]
 
 
 @pytest.mark.slow
@@ -403,6 +407,10 @@ def test_train_on_town_raw_logs_with_cached_grounding_dino_rois(town_raw_logs, t
     assert record["metrics"]["noavg/l2_avg"] == rows[MODEL_ROW]["noavg/l2_avg"]
     assert record["metrics"]["same_input_baseline/noavg/l2_avg"] == same["noavg/l2_avg"]
     assert record["metrics"]["same_input_baseline/noavg/col_avg"] is None
+    # ... and every evaluated baseline's row by name (the README's tables quote them from records)
+    for name, title in evaluation.baselines.items():
+        assert record["metrics"][f"baseline/{name}/noavg/l2_avg"] == rows[title]["noavg/l2_avg"], name
+    assert sorted(evaluation.baselines) == ["ego_state_mlp", "mean_trajectory"]
     for title, metrics in rows.items():
         needs_gt = [k for k in metrics if k.split("/")[-1].startswith(("col", "int_"))]
         # the commands the one val sample does not have read NaN ("-"), as on every source

@@ -20,7 +20,7 @@ from uad import CONFIG_DIR
 from uad import run_record as record
 from uad.checkpoint import config_differences, load_checkpoint, resolve_ckpt_path
 from uad.lit import UADLitModule
-from uad.open_loop import MODEL_ROW, run_evaluation, write_report
+from uad.open_loop import run_evaluation, write_report
 
 
 def evaluate(cfg: DictConfig) -> tuple[dict, dict]:
@@ -50,15 +50,10 @@ def evaluate(cfg: DictConfig) -> tuple[dict, dict]:
     )
     rank_zero_info(f"\n{markdown}")
     if trainer.is_global_zero:
-        same = evaluation.same_input_row  # the baseline that reads the model's own non-camera inputs
-        same_metrics = {} if same is None else evaluation.rows[same]
         record.write_record(
             cfg.paths.output_dir,
             "eval",
-            {
-                **evaluation.rows[MODEL_ROW],
-                **{f"same_input_baseline/{k}": v for k, v in same_metrics.items()},
-            },
+            evaluation.record_metrics(),
             seed=int(cfg.seed),
             checkpoint=str(ckpt_path),
             split=cfg.split,

@@ -50,6 +50,16 @@ class Evaluation:
     def same_input_row(self) -> str | None:
         return self.baselines.get(self.same_input_baseline)
 
+    def record_metrics(self) -> dict:
+        """The flat metrics a run record keeps: the model's, `same_input_baseline/<k>` (the row that
+        reads the model's own non-camera inputs) and `baseline/<name>/<k>` of every evaluated baseline."""
+        metrics = dict(self.rows[MODEL_ROW])
+        if self.same_input_row is not None:
+            metrics.update({f"same_input_baseline/{k}": v for k, v in self.rows[self.same_input_row].items()})
+        for name, title in self.baselines.items():
+            metrics.update({f"baseline/{name}/{k}": v for k, v in self.rows[title].items()})
+        return metrics
+
     def to_json(self) -> dict:
         return {
             "rows": {row: dict(sorted(metrics.items())) for row, metrics in self.rows.items()},

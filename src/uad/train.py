@@ -24,7 +24,7 @@ from uad import run_record as record
 from uad.checkpoint import config_differences, load_checkpoint, resolve_ckpt_path, run_dir_of
 from uad.instantiate import instantiate_callbacks, instantiate_loggers
 from uad.lit import UADLitModule
-from uad.open_loop import MODEL_ROW, Evaluation, run_evaluation, write_report
+from uad.open_loop import Evaluation, run_evaluation, write_report
 
 
 def train(cfg: DictConfig) -> tuple[dict, dict]:
@@ -85,10 +85,7 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
                 objectness_curves=lit.objectness_curves.get("val"),
             )
             rank_zero_info(f"\nbest checkpoint: {best}\n\n{markdown}")
-            metrics.update({f"eval/{k}": v for k, v in rows[MODEL_ROW].items()})
-            if evaluation.same_input_row is not None:
-                same = rows[evaluation.same_input_row]
-                metrics.update({f"eval/same_input_baseline/{k}": v for k, v in same.items()})
+            metrics.update({f"eval/{k}": v for k, v in evaluation.record_metrics().items()})
             objects.update(rows=rows, evaluation=evaluation, evaluated_ckpt=best)
             if key is not None:
                 run_reuse.record_run(reuse.index_dir, key, output_dir)
@@ -134,7 +131,7 @@ def _reuse(cfg: DictConfig, twin: Path, output_dir: Path, key: str) -> tuple[dic
     """This job's results are its twin's (same fingerprint): copy them, train nothing."""
     evaluation = Evaluation.from_json(run_reuse.adopt(twin, output_dir, key))
     rank_zero_info(f"reusing {twin}: a finished run with this job's resolved config and seed ({key})")
-    metrics = {f"eval/{k}": v for k, v in evaluation.rows[MODEL_ROW].items()}
+    metrics = {f"eval/{k}": v for k, v in evaluation.record_metrics().items()}
     return metrics, {"cfg": cfg, "reused_from": twin, "evaluation": evaluation, "rows": evaluation.rows}
 
 
