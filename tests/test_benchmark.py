@@ -88,6 +88,21 @@ def test_latency_follows_the_data_rig(tmp_path):
     assert entry["cameras"] == 4 and entry["modules"]["Backbone"]["n"] == 1
 
 
+def test_latency_times_the_driving_head(tmp_path):
+    """The driving recipe's head (plan prior, target point, the BEV read along the prior's path) is
+    timed as `forward` runs it: the planning stage gets the prior's plan and F_b."""
+    out = tmp_path / "latency.json"
+    head = [
+        "model.planner.prior=target_point_mlp",
+        "model.use_target_point=true",
+        "model.planner.path_read=true",
+    ]
+    run(compose_benchmark("mode=latency", *head, "iterations=1", f"out={out}"))
+    (entry,) = load(out)["entries"]
+    check_entry(entry, iterations=1)
+    assert entry["modules"]["Planning Head"]["n"] == 1
+
+
 def test_latency_bf16_autocast_runs(tmp_path):
     """The bf16-mixed lever: the whole forward runs under CPU autocast."""
     out = tmp_path / "bf16.json"

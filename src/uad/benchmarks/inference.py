@@ -2,8 +2,10 @@
 
 Stages are the model's own stage methods in the order `forward` runs them (DESIGN.md §6):
 backbone (`encode_images`), BEV encoder, angular partition (gather + angular perception),
-dreaming decoder, planning head. Random weights (`pretrained: none`): latency does not depend on
-them and nothing is downloaded. Eval mode, no_grad, the example ring rig at the config's sizes.
+dreaming decoder, planning head (with the plan prior and the route's target point where the config
+has them, as `forward` runs it). Random weights (`pretrained: none`, an unfitted prior's net as it is
+built): latency does not depend on them and nothing is downloaded. Eval mode, no_grad, the example
+ring rig at the config's sizes.
 """
 
 from __future__ import annotations
@@ -23,13 +25,18 @@ def build_model(model_cfg: dict, device: torch.device) -> UAD:
     """UAD with random weights from a plain model config dict (a copy is changed, not the input)."""
     d = {**model_cfg, "backbone": {**model_cfg["backbone"], "pretrained": "none", "checkpoint": None}}
     torch.manual_seed(0)
-    return UAD.from_dict(d).to(device).eval()
+    model = UAD.from_dict(d).to(device).eval()
+    if model.plan_prior is not None:
+        model.plan_prior.fitted.fill_(True)  # its net as built: timed, never trusted
+    return model
 
 
 def model_batch(model: UAD, batch_size: int, queue: int, device: torch.device, cameras=CAMERA_NAMES) -> dict:
     cfg = model.config
     hw = tuple(cfg.image_size or DEFAULT_IMAGE_SIZE)
     batch = example_batch(batch_size, queue, hw, cfg.bev_size, cfg.half_range, cameras=cameras)
+    if cfg.use_target_point:
+        batch["target_point"] = batch["gt_traj"][:, -1]  # (B, 2): a point ahead on the path
     return {k: v.to(device) if torch.is_tensor(v) else v for k, v in batch.items()}
 
 
@@ -56,7 +63,11 @@ def measure_stages(
             clock.mark()
             dec = model.decode(part)
             clock.mark()
-            model.plan(dec["queries"], batch["command"], batch.get("ego_status"))
+            prior = None if model.plan_prior is None else model.plan_prior(batch)
+            model.plan(
+                dec["queries"], batch["command"], batch.get("ego_status"), prior=prior,
+                target_point=batch.get("target_point"), bev=bev,
+            )  # fmt: skip
             clock.mark()
         laps = clock.laps()
         if it >= warmup:
