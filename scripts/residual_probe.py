@@ -6,9 +6,12 @@ Runs the checkpoint over the run's train and val batches and fits ridge maps, on
 feature sets to the residual target (the expert's future minus the prior's plan; the future itself
 without a prior): the ego inputs (ego status, target point, command), the planner's ego queries after
 their attention (q, [T x C]), the sector objectness probabilities (what the pretext sees) and F_b read
-at the prior plan's waypoints ([T x C], what `model.planner.path_read` gives the head). Prints
-val R² for each penalty, overall and on the samples where the expert brakes for an obstacle. The best
-penalty is picked on val itself, so each row is an upper bound of what a linear head could use.
+at the prior plan's waypoints ([T x C], what `model.planner.path_read` gives the head). One more row
+reads labels, not features: the pretext's target M (the BEV mask of the 2D boxes, label-free) at the
+prior plan's waypoints, what a model that perceived M perfectly would know of the path ahead; it is
+not in "all". Prints val R² for each penalty, overall and on the samples where the expert brakes for
+an obstacle. The best penalty is picked on val itself, so each row is an upper bound of what a linear
+head could use.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from uad.metrics.ridge_probe import ridge_r2
 
 PENALTIES = (1.0, 10.0, 100.0, 1000.0)
 FEATURE_SETS = ("ego inputs", "ego queries q", "sector objectness", "F_b along the prior's plan")
+MASK_ALONG_PATH = "M along the prior's plan (labels)"  # an upper bound for a pretext on the path
 
 
 @torch.no_grad()
@@ -37,7 +41,7 @@ def features(model, loader, batches: int) -> dict:
         model.planner.norm.register_forward_hook(lambda m, i, o: seen.__setitem__("q", o)),
         model.bev_encoder.register_forward_hook(lambda m, i, o: seen.__setitem__("bev", o)),
     ]
-    rows = {name: [] for name in (*FEATURE_SETS, "target", "braking")}
+    rows = {name: [] for name in (*FEATURE_SETS, MASK_ALONG_PATH, "target", "braking")}
     try:
         for batch in islice(loader, batches):
             out, x = model(batch), model_inputs(batch)
@@ -52,6 +56,8 @@ def features(model, loader, batches: int) -> dict:
             rows["F_b along the prior's plan"].append(
                 features_at_points(seen["bev"], prior, model.grid).flatten(1)
             )
+            mask_image = batch["bev_mask"][:, None].float()  # (B, 1, H, W) of the 2D boxes
+            rows[MASK_ALONG_PATH].append(features_at_points(mask_image, prior, model.grid).flatten(1))
             rows["target"].append(((batch["gt_traj"] - prior) * mask).flatten(1))
             rows["braking"].append(torch.tensor([bool(m.get("braking", False)) for m in batch["meta"]]))
     finally:
@@ -81,7 +87,7 @@ def main(argv=None) -> None:
         + " | braking R², best λ |"
     )
     print("|---|---:|" + "---:|" * (len(PENALTIES) + 1))
-    for name in (*FEATURE_SETS, "all"):
+    for name in (*FEATURE_SETS, "all", MASK_ALONG_PATH):
         pick = FEATURE_SETS if name == "all" else [name]
         x_train, x_val = (np.concatenate([d[k] for k in pick], 1) for d in (train, val))
         scores = [ridge_r2(x_train, train["target"], x_val, val["target"], lam) for lam in PENALTIES]

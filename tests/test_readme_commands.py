@@ -246,6 +246,7 @@ def test_residual_probe_reads_a_toy_run_dir(synthetic_run):
         "sector objectness",
         "F_b along the prior's plan",
         "all",
+        "M along the prior's plan (labels)",
     ]
     assert all(len(r.strip("|").split("|")) == 7 for r in rows), rows
 
