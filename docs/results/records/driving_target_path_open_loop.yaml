@@ -1,4 +1,4 @@
-# Open loop (NoAvg, L2 in m, collision in %) of the residual recipe with the path read on val, training seed 1,
+# Open loop (NoAvg, L2 in m, collision in %) of the residual recipe with the path read on val, training seeds 1-3,
 # from each run's train record, beside the recipe without it and the target-point MLP those records carry.
 # Whole val split and the braking samples (the expert brakes for an obstacle), where cameras must help.
 # python scripts/records_table.py docs/results/records/driving_target_path_open_loop.yaml
@@ -6,18 +6,18 @@ kind: open_loop
 columns: [l2_avg, col_avg]
 rows:
   - name: "val: UAD, + path read"
-    records: [docs/results/records/train/driving_target_path_seed1.json]
+    records: [docs/results/records/train/driving_target_path_seed1.json, docs/results/records/train/driving_target_path_seed2.json, docs/results/records/train/driving_target_path_seed3.json]
   - name: "val: UAD, + residual-weighted imitation"
-    records: [docs/results/records/train/driving_target_rw1_seed1.json]
+    records: [docs/results/records/train/driving_target_rw1_seed1.json, docs/results/records/train/driving_target_rw1_seed2.json, docs/results/records/train/driving_target_rw1_seed3.json]
   - name: "val: Target-point MLP (same inputs, same data)"
     metrics: eval/same_input_baseline/noavg
-    records: [docs/results/records/train/driving_target_path_seed1.json]
+    records: [docs/results/records/train/driving_target_path_seed1.json, docs/results/records/train/driving_target_path_seed2.json, docs/results/records/train/driving_target_path_seed3.json]
   - name: "val braking: UAD, + path read"
     metrics: eval/braking/noavg
-    records: [docs/results/records/train/driving_target_path_seed1.json]
+    records: [docs/results/records/train/driving_target_path_seed1.json, docs/results/records/train/driving_target_path_seed2.json, docs/results/records/train/driving_target_path_seed3.json]
   - name: "val braking: UAD, + residual-weighted imitation"
     metrics: eval/braking/noavg
-    records: [docs/results/records/train/driving_target_rw1_seed1.json]
+    records: [docs/results/records/train/driving_target_rw1_seed1.json, docs/results/records/train/driving_target_rw1_seed2.json, docs/results/records/train/driving_target_rw1_seed3.json]
   - name: "val braking: Target-point MLP (same inputs, same data)"
     metrics: eval/same_input_baseline/braking/noavg
-    records: [docs/results/records/train/driving_target_path_seed1.json]
+    records: [docs/results/records/train/driving_target_path_seed1.json, docs/results/records/train/driving_target_path_seed2.json, docs/results/records/train/driving_target_path_seed3.json]

@@ -18,3 +18,6 @@ rows:
   - {name: "driving_target + prior, residual weight 1, leaky head, seed 3", open_loop: docs/results/records/train/driving_target_leaky_seed3.json, closed_loop: docs/results/records/closed_loop/driving_target_leaky_seed3_val.json}
   - {name: "driving_target + prior, residual weight 1, 4000 steps, seed 1", open_loop: docs/results/records/train/driving_target_s4k_seed1.json, closed_loop: docs/results/records/closed_loop/driving_target_s4k_seed1_val.json}
   - {name: "driving_target + prior, residual weight 1, 4000 steps, seed 2", open_loop: docs/results/records/train/driving_target_s4k_seed2.json, closed_loop: docs/results/records/closed_loop/driving_target_s4k_seed2_val.json}
+  - {name: "driving_target + prior, residual weight 1, path read, seed 1", open_loop: docs/results/records/train/driving_target_path_seed1.json, closed_loop: docs/results/records/closed_loop/driving_target_path_seed1_val.json}
+  - {name: "driving_target + prior, residual weight 1, path read, seed 2", open_loop: docs/results/records/train/driving_target_path_seed2.json, closed_loop: docs/results/records/closed_loop/driving_target_path_seed2_val.json}
+  - {name: "driving_target + prior, residual weight 1, path read, seed 3", open_loop: docs/results/records/train/driving_target_path_seed3.json, closed_loop: docs/results/records/closed_loop/driving_target_path_seed3_val.json}
