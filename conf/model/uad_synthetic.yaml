@@ -45,6 +45,9 @@ planner:
   prior_residual_weight: 0.0  # imitation weight 1 + this x the sample's mean L2 (m) from the prior's plan; needs a prior
   activation: relu    # relu | leaky_relu: the hidden activation of the planner's MLPs (leaky units cannot die)
   path_read: false    # true: the head also reads F_b at the prior plan's waypoints (needs a prior; not the paper's head)
+  brake_mode: false   # true: a braking plan mode picked by a classifier of "the expert brakes" (needs a prior; not the paper's head)
+  brake_ratio: 0.7    # braking sample: the expert's 3 s reach < this x the prior plan's
+  brake_pos_weight: 1.0  # weight of the braking samples in the classifier's BCE
 loss:                 # weights of Eq. 7; 0 disables the term and its computation
   spat: 2.0           # angular objectness BCE
   drm: 0.1            # dreaming KL(posterior || prior)

@@ -126,6 +126,12 @@ class PlannerConfig:
     # the head also reads F_b at the prior plan's waypoints (bilinear, per step t): what lies where the
     # prior would take the car, so an object on that path can change the plan. Needs a prior; off = the paper
     path_read: bool = False
+    # a second plan mode for braking, picked by a classifier of "the expert brakes" (uad.model.brake_mode):
+    # the label is the expert's future ending short of brake_ratio x the prior plan's reach; braking
+    # samples weigh brake_pos_weight in its BCE. Needs a prior; off = the paper
+    brake_mode: bool = False
+    brake_ratio: float = 0.7
+    brake_pos_weight: float = 1.0
 
     def __post_init__(self):
         from uad.model.plan_prior import PRIORS
@@ -147,6 +153,15 @@ class PlannerConfig:
                 f"model.planner.prior_residual_weight={self.prior_residual_weight} weighs samples by their "
                 "residual from the plan prior: it needs model.planner.prior"
             )
+        if self.brake_mode and self.prior is None:
+            raise ValueError(
+                "model.planner.brake_mode=true labels braking against the plan prior's reach: it needs "
+                "model.planner.prior"
+            )
+        if not 0 < self.brake_ratio <= 1:
+            raise ValueError(f"model.planner.brake_ratio={self.brake_ratio} must be in (0, 1]")
+        if not self.brake_pos_weight > 0:
+            raise ValueError(f"model.planner.brake_pos_weight={self.brake_pos_weight} must be > 0")
         if self.path_read and self.prior is None:
             raise ValueError(
                 "model.planner.path_read=true reads F_b along the plan prior's waypoints: it needs "

@@ -11,6 +11,8 @@ With `target_point`, an embedding of the route's target point (planning frame, d
 `TARGET_POINT_SCALE`) is fused the same way as ego status (off by default: not the paper's input).
 With `planner.path_read`, step t also fuses an embedding of F_b read at the prior's waypoint t (the
 features of where the prior would take the car; off by default: not the paper's head).
+With `planner.brake_mode`, a second plan mode for braking and a classifier that picks it
+(`uad.model.brake_mode`; off by default: not the paper's head).
 `planner.activation=leaky_relu` swaps every ReLU of these MLPs for a leaky one: behind a plan prior the
 last layer starts at zero, and the ReLU units of the regression MLP then die within a few hundred steps.
 """
@@ -22,6 +24,7 @@ from torch import nn
 
 from uad.data.batch import EGO_STATUS_FIELDS
 from uad.model.attention import MaskedCrossAttention
+from uad.model.brake_mode import BrakeMode
 from uad.model.can_bus import EGO_STATUS_SCALE
 from uad.model.config import PlannerConfig
 
@@ -72,6 +75,7 @@ class Planner(nn.Module):
             nn.init.zeros_(self.regression[-1].weight)
             nn.init.zeros_(self.regression[-1].bias)
         self.direction = nn.Linear(channels, 3) if direction else None  # not built when loss.dir = 0
+        self.brake = BrakeMode(channels, act, zero_init) if cfg.brake_mode else None
 
     def forward(
         self,
@@ -84,7 +88,8 @@ class Planner(nn.Module):
     ):
         """queries [B, T, K, C] (Q_a^1..Q_a^T), command long [B], heading [B] radians (None = 0),
         target_point [B, 2] m, path_features [B, T, C] (F_b at the prior's waypoints)
-        -> traj [B, T, 2], direction [B, T, 3] | None."""
+        -> traj [B, T, 2], direction [B, T, 3] | None, and with `brake_mode` (braking plan [B, T, 2],
+        braking logit [B]) | None."""
         b, t, _, c = queries.shape
         q = self.ego_queries[None].expand(b, -1, -1)  # (B, T, C)
         if self.heading_embed is not None:
@@ -105,6 +110,8 @@ class Planner(nn.Module):
             if path_features is None:
                 raise KeyError("model.planner.path_read=true but no path features were read (no plan prior)")
             parts.append(self.path_embed(path_features))  # (B, T, C): step t reads waypoint t
-        deltas = self.regression(self.fuser(torch.cat(parts, -1)))  # (B, T, 2) per-step displacement
+        fused = self.fuser(torch.cat(parts, -1))  # (B, T, C)
+        deltas = self.regression(fused)  # (B, T, 2) per-step displacement
         direction = None if self.direction is None else self.direction(q)
-        return deltas.cumsum(1), direction
+        brake = None if self.brake is None else self.brake(fused)
+        return deltas.cumsum(1), direction, brake

@@ -25,6 +25,7 @@ from uad.model import losses
 from uad.model.angular import AngularPerception, Partition
 from uad.model.backbone import Backbone
 from uad.model.bev_encoder import BEVEncoder
+from uad.model.brake_mode import brake_labels, brake_loss, select_mode
 from uad.model.config import UADConfig
 from uad.model.detection_head import DetectionHead
 from uad.model.direction_aware import rotate_ego_status, rotate_features, view_targets
@@ -138,10 +139,15 @@ class UAD(nn.Module):
         path = None
         if self.config.planner.path_read and prior is not None:
             path = features_at_points(bev, prior.to(bev.dtype), self.grid)  # (B, T, C)
-        traj, direction = self.planner(queries, command, ego, heading, target, path)
+        traj, direction, brake = self.planner(queries, command, ego, heading, target, path)
         if prior is not None:
             traj = traj + prior.to(traj.dtype)  # (B, T, 2): the prior's plan + the head's correction
-        return {"traj": traj, "direction": direction}
+        if brake is None:
+            return {"traj": traj, "direction": direction}
+        brake_traj = brake[0] + prior.to(traj.dtype)  # (B, T, 2): the braking mode's plan
+        # training imitates each mode on its own samples (`loss`); evaluation and driving pick one
+        plan = traj if self.training else select_mode(traj, brake_traj, brake[1])
+        return {"traj": plan, "direction": direction, "brake_traj": brake_traj, "brake_logit": brake[1]}
 
     def head(self, bev, command, ego_status=None, heading=None, prior=None, target_point=None) -> dict:
         """Everything after F_b; run once per view (heading [B]: the ego's heading in the view, radians;
@@ -210,15 +216,23 @@ class UAD(nn.Module):
             views += self._rotated_views(batch, outputs, rotations)
         parts = {k: [] for k in TERMS}
         sample_weight = self._prior_residual_weight(outputs, views[0][2])
+        braking = self._brake_labels(outputs, views[0][2])  # bool [B] | None; the same in every view
+        if braking is not None:
+            parts["brake"] = []
         for _, out, tgt in views:
             if w.spat:
                 parts["spat"].append(losses.spatial_loss(out["objectness"], tgt["y_obj"]))
             if w.drm:
                 parts["drm"].append(self._dreaming_loss(out))
             if w.imi:
+                plan = out["traj"]
+                if braking is not None:  # each mode imitates its own samples: the label picks the mode
+                    plan = torch.where(braking[:, None, None], out["brake_traj"], plan)
                 parts["imi"].append(
-                    losses.imitation_loss(out["traj"], tgt["gt_traj"], tgt["gt_traj_mask"], sample_weight)
+                    losses.imitation_loss(plan, tgt["gt_traj"], tgt["gt_traj_mask"], sample_weight)
                 )
+            if braking is not None:
+                parts["brake"].append(brake_loss(out["brake_logit"], braking, cfg.planner.brake_pos_weight))
             if w.dir:
                 parts["dir"].append(
                     losses.direction_loss(out["direction"], tgt["direction"], tgt["gt_traj_mask"])
@@ -237,6 +251,9 @@ class UAD(nn.Module):
             elif v:
                 terms[k] = (torch.stack(v) * weights.to(v[0])).sum()
         total = sum(getattr(w, k) * terms[k] for k in TERMS)
+        if braking is not None:  # the classifier's BCE (weight 1), and the share of braking samples
+            total = total + terms["brake"]
+            terms["brake_rate"] = braking.float().mean()
         if w.drm and cfg.decoder.free_nats:  # the unclipped KL, which the floor hides in train/drm
             terms["drm_kl"] = torch.stack([o["kl"].mean() for _, o, _ in views]).mean()
         if self.detection is not None:
@@ -254,6 +271,14 @@ class UAD(nn.Module):
             return None
         residual = losses.prior_residual(outputs["prior_traj"], targets["gt_traj"], targets["gt_traj_mask"])
         return 1.0 + alpha * residual.detach()
+
+    def _brake_labels(self, outputs: dict, targets: dict) -> torch.Tensor | None:
+        """bool [B]: the samples where the expert brakes against the prior's plan (`planner.brake_mode`),
+        or None when off."""
+        if "brake_logit" not in outputs or "prior_traj" not in outputs:
+            return None
+        ratio = self.config.planner.brake_ratio
+        return brake_labels(outputs["prior_traj"], targets["gt_traj"], targets["gt_traj_mask"], ratio)
 
     def _rotated_views(self, batch: dict, outputs: dict, rotations: list) -> list:
         """[(r, outputs, targets)] of every rotated view, all views through the head in one batch
