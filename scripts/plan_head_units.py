@@ -4,7 +4,8 @@
 
 For each training run: its data config (`config_resolved.yaml`) gives the split's first batches, its
 last checkpoint the model; prints the share of live hidden units of the regression MLP and, with a
-plan prior, the mean and spread over samples of the correction to the prior's plan (metres).
+plan prior, the mean and spread over samples of the correction to the prior's plan (metres); with a
+braking mode, the share of samples that take it, and of the samples labelled braking.
 """
 
 from __future__ import annotations
@@ -36,15 +37,18 @@ def main(argv=None) -> None:
     parser.add_argument("--batches", type=int, default=8, help="the split's first batches measured")
     args = parser.parse_args(argv)
     print(
-        "| run | activation | prior | samples | live hidden units | correction (m) | its spread over samples (m) |"
+        "| run | activation | prior | samples | live hidden units | correction (m) | its spread over samples (m) "
+        "| braking mode taken | of the braking-labelled |"
     )
-    print("|---|---|---|---:|---:|---:|---:|")
+    print("|---|---|---|---:|---:|---:|---:|---:|---:|")
     for run in args.runs:
         a = run_activity(run, args.split, args.batches)
         metres = {k: "n/a" if a[k] is None else f"{a[k]:.3f}" for k in ("correction_m", "correction_std_m")}
+        shares = {k: "n/a" if a[k] is None else f"{a[k]:.0%}" for k in ("brake_taken", "brake_recall")}
         print(
             f"| {run} | {a['activation']} | {a['prior'] or '–'} | {a['samples']} | {a['hidden_live']:.0%} | "
-            f"{metres['correction_m']} | {metres['correction_std_m']} |"
+            f"{metres['correction_m']} | {metres['correction_std_m']} | {shares['brake_taken']} | "
+            f"{shares['brake_recall']} |"
         )
 
 

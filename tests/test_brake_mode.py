@@ -15,6 +15,7 @@ from uad.geometry import rotate_points
 from uad.model import UAD
 from uad.model.brake_mode import brake_labels
 from uad.model.example_batch import example_batch, toy_config
+from uad.model.head_activity import head_activity
 
 
 def straight(reach: float, steps: int = 6) -> torch.Tensor:
@@ -96,6 +97,21 @@ def test_evaluation_takes_the_mode_the_classifier_picks(model_and_batch):
     torch.testing.assert_close(braking["traj"], braking["brake_traj"])
     assert not torch.allclose(braking["traj"], prior, atol=1e-2)
     torch.testing.assert_close(going["traj"], prior, rtol=0, atol=1e-5)
+
+
+def test_head_activity_counts_the_braking_mode(model_and_batch):
+    model, batch = model_and_batch
+    model.eval()
+    stopping = {**batch, "gt_traj": batch["gt_traj"] * 0.1}  # the expert brakes on both samples
+    with torch.no_grad():
+        classifier = model.planner.brake.classifier[-1]
+        classifier.weight.zero_()
+        classifier.bias.fill_(-5.0)
+        never = head_activity(model, [stopping])
+        classifier.bias.fill_(5.0)
+        always = head_activity(model, [stopping])
+    assert never["brake_taken"] == 0.0 and never["brake_recall"] == 0.0
+    assert always["brake_taken"] == 1.0 and always["brake_recall"] == 1.0
 
 
 def test_each_mode_imitates_only_its_own_samples(model_and_batch):

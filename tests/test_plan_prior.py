@@ -199,6 +199,7 @@ def test_head_activity_measures_the_correction_and_the_live_units(fitted):
     start = head_activity(model, batches)  # the last layer starts at zero: the plan is the prior's
     assert start["samples"] == 4 and start["correction_m"] == 0 and start["correction_std_m"] == 0
     assert 0 < start["hidden_live"] <= 1
+    assert start["brake_taken"] is None and start["brake_recall"] is None  # no braking mode
     hidden, last = model.planner.regression[0], model.planner.regression[-1]
     saved = {k: v.clone() for k, v in model.planner.regression.state_dict().items()}
     try:

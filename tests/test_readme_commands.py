@@ -223,13 +223,13 @@ def test_closed_loop_drives_a_toy_run_dir(synthetic_run, tmp_path):
 @pytest.mark.slow
 def test_plan_head_units_reads_a_toy_run_dir(synthetic_run):
     """`python scripts/plan_head_units.py <run dir>`: the run's checkpoint and val batch give a table
-    row; `make train`'s recipe has no plan prior, so its correction is "n/a", not a number."""
+    row; `make train`'s recipe has no plan prior nor braking mode, so their cells are "n/a", not numbers."""
     _, run_dir, _ = synthetic_run
     log = ok(run_script(["scripts/plan_head_units.py", str(run_dir), "--batches", "1"], REPO))
     (row,) = [line for line in log.splitlines() if line.startswith(f"| {run_dir} |")]
     cells = [c.strip() for c in row.strip("|").split("|")]
     assert cells[1:4] == ["relu", "–", "1"], row  # activation, prior, samples (one val sample)
-    assert 0 <= float(cells[4].rstrip("%")) <= 100 and cells[5:] == ["n/a", "n/a"], row
+    assert 0 <= float(cells[4].rstrip("%")) <= 100 and cells[5:] == ["n/a"] * 4, row
 
 
 @pytest.mark.slow
