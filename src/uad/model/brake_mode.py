@@ -19,21 +19,20 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from uad.geometry.driving import last_valid_step
+
 MIN_PLAN_M = 1.0  # m: shorter prior plans (at a stand, setting off) are never braking samples
 
 
 class BrakeMode(nn.Module):
-    def __init__(self, channels: int, activation: type[nn.Module], zero_init: bool):
+    """The braking mode's regression MLP (fused [B, T, C] -> per-step displacement [B, T, 2], built like
+    the main mode's, last layer zeroed behind a prior) and the classifier MLP (C -> 1); the planner
+    builds both with its own MLP layout."""
+
+    def __init__(self, regression: nn.Module, classifier: nn.Module):
         super().__init__()
-        self.regression = nn.Sequential(
-            nn.Linear(channels, channels), activation(inplace=True), nn.Linear(channels, 2)
-        )
-        if zero_init:  # as the main mode's: the braking correction starts from the prior's plan
-            nn.init.zeros_(self.regression[-1].weight)
-            nn.init.zeros_(self.regression[-1].bias)
-        self.classifier = nn.Sequential(
-            nn.Linear(channels, channels), activation(inplace=True), nn.Linear(channels, 1)
-        )
+        self.regression = regression
+        self.classifier = classifier
 
     def forward(self, fused: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """fused [B, T, C] (the plan head's fused features) -> braking plan deltas cumulated [B, T, 2]
@@ -46,8 +45,7 @@ class BrakeMode(nn.Module):
 def brake_labels(prior: torch.Tensor, gt: torch.Tensor, mask: torch.Tensor, ratio: float) -> torch.Tensor:
     """bool [B]: the expert's future (gt [B, T, 2], mask [B, T]) ends short of `ratio` x the prior
     plan's (prior [B, T, 2]) reach at the last valid step; samples without a valid step are False."""
-    steps = torch.arange(mask.shape[1], device=mask.device)
-    last = torch.where(mask > 0, steps, -1).amax(1)  # (B,): index of the last valid step, -1 if none
+    last = last_valid_step(mask)  # (B,): -1 where no step is valid
     index = last.clamp(min=0)[:, None, None].expand(-1, 1, 2)
     gt_reach = gt.gather(1, index)[:, 0].norm(dim=-1)  # (B,)
     prior_reach = prior.gather(1, index)[:, 0].norm(dim=-1)

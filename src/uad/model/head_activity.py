@@ -27,15 +27,15 @@ def head_activity(model, batches) -> dict:
     seen: list[torch.Tensor] = []
     hook = hidden.register_forward_hook(lambda module, inputs, output: seen.append(output > 0))
     corrections, taken, labelled = [], [], []
+    ratio = model.config.planner.brake_ratio
     try:
         for batch in batches:
             out = model(batch)
             if model.plan_prior is not None:
                 prior = model.plan_prior(model_inputs(batch))  # (B, T, 2)
                 corrections.append((out["traj"] - prior).norm(dim=-1).mean(1))  # (B,)
-            if "brake_logit" in out:
+            if "brake_logit" in out:  # (brake_mode needs a prior, so `prior` is this batch's)
                 taken.append(out["brake_logit"] > 0)
-                ratio = model.config.planner.brake_ratio
                 labelled.append(brake_labels(prior, batch["gt_traj"], batch["gt_traj_mask"], ratio))
     finally:
         hook.remove()

@@ -55,27 +55,31 @@ class Planner(nn.Module):
         self.norm = nn.LayerNorm(channels)
         self.command_embed = nn.Embedding(NUM_COMMANDS, channels)
 
+        def mlp(inputs: int, outputs: int) -> nn.Sequential:
+            """Linear-act-Linear through C hidden units: every MLP of the head."""
+            return nn.Sequential(nn.Linear(inputs, channels), act(inplace=True), nn.Linear(channels, outputs))
+
         def embedding(inputs: int, on: bool) -> nn.Module | None:
-            """Linear-act-Linear from `inputs` features to C: how each extra input of the head is fused."""
-            return (
-                nn.Sequential(nn.Linear(inputs, channels), act(inplace=True), nn.Linear(channels, channels))
-                if on
-                else None
-            )
+            """From `inputs` features to C: how each extra input of the head is fused."""
+            return mlp(inputs, channels) if on else None
+
+        def regression() -> nn.Sequential:
+            """C -> a per-step displacement (m); a correction to a prior plan starts at zero, so
+            training starts from the prior."""
+            head = mlp(channels, 2)
+            if zero_init:
+                nn.init.zeros_(head[-1].weight)
+                nn.init.zeros_(head[-1].bias)
+            return head
 
         self.ego_embed = embedding(len(EGO_STATUS_FIELDS), use_ego_status)
         self.target_embed = embedding(2, target_point)
         self.path_embed = embedding(channels, cfg.path_read)
         fused = channels * (2 + int(use_ego_status) + int(target_point) + int(cfg.path_read))
         self.fuser = nn.Sequential(nn.Linear(fused, channels), nn.LayerNorm(channels), act(inplace=True))
-        self.regression = nn.Sequential(
-            nn.Linear(channels, channels), act(inplace=True), nn.Linear(channels, 2)
-        )
-        if zero_init:  # a correction to a prior plan starts at zero: training starts from the prior
-            nn.init.zeros_(self.regression[-1].weight)
-            nn.init.zeros_(self.regression[-1].bias)
+        self.regression = regression()
         self.direction = nn.Linear(channels, 3) if direction else None  # not built when loss.dir = 0
-        self.brake = BrakeMode(channels, act, zero_init) if cfg.brake_mode else None
+        self.brake = BrakeMode(regression(), mlp(channels, 1)) if cfg.brake_mode else None
 
     def forward(
         self,
