@@ -127,6 +127,8 @@ def test_every_experiment_fast_dev_run(tmp_path, experiment):
         if experiment == "synthetic"
         else [*NO_DOWNLOAD, "detector=simulated", "model.encoder.layers=1", "data.batch_size=1"]
     )
+    if experiment.startswith("driving"):  # two short recovery drives instead of the recipe's 48
+        extra += ["data.dataset.recovery.episodes=2", "data.dataset.recovery.length=60"]
     cfg = compose_cfg("train", [f"experiment={experiment}", "debug=fast_dev_run", *extra, *shrink], tmp_path)
     metrics, _ = train(cfg)
     assert math.isfinite(metrics["train/loss"])
