@@ -18,6 +18,10 @@ source lie from the lane centre, their heading error and how many stand still wi
 and end margin e of `uad.closed_loop.command` (and for look-aheads proportional to the expert's
 speed): the sweep docs/closed_loop.md quotes (`--split train --command-grid`), with the agreement per
 command at the default look-ahead.
+
+`--object-pixels` adds how large the pedestrians and vehicles ahead appear in the front camera, per
+distance band: the height and width of their image rectangles in pixels at `--image-size` (the rig of
+`--rig`), from the boxes alone (`uad.data.synthetic.projection`, as the GT 2D boxes).
 """
 
 from __future__ import annotations
@@ -32,11 +36,14 @@ from uad.closed_loop.command import LOOKAHEAD, command_agreement, scene_future_c
 from uad.closed_loop.situations import DEPARTURE, departure
 from uad.data.synthetic import SyntheticTownDataset
 from uad.data.synthetic.driven import lane_offsets
+from uad.data.synthetic.projection import box_corners, image_rects
 from uad.geometry import COMMAND_NAMES
 
 GRID_LOOKAHEADS = (0.0, 10.0, 20.0, 30.0)  # m
 GRID_END_MARGINS = (0.0, 2.0, 4.0, 6.0, 8.0, 10.0)  # m
 GRID_LOOKAHEAD_TIMES = (1.0, 1.5, 2.0)  # s x the expert's speed, at end margin 0
+PIXEL_BANDS = (0.0, 10.0, 20.0, 30.0, 40.0, 60.0)  # m from the ego to a box centre
+PIXEL_GROUPS = {"pedestrian": ("pedestrian",), "vehicle": ("car", "truck", "bus", "trailer")}
 
 
 def split_statistics(dataset: SyntheticTownDataset) -> dict:
@@ -146,6 +153,55 @@ def command_grid_markdown(grid: dict, split: str, samples: int) -> str:
     return "\n".join(lines)
 
 
+def object_pixels(dataset: SyntheticTownDataset, camera: str = "CAM_FRONT") -> dict:
+    """{(group, band index): (heights [px], widths [px])} of the boxes `camera` sees, over the split."""
+    cam = list(dataset.rig.names).index(camera)
+    lidar2cam, intrinsics = dataset.rig.lidar2cam()[cam : cam + 1], dataset.rig.intrinsics()[cam : cam + 1]
+    group_of = {CLASSES.index(c): g for g, classes in PIXEL_GROUPS.items() for c in classes}
+    sizes = {}
+    for index in range(len(dataset)):
+        boxes3d = dataset.annotations(index)["gt_boxes_3d"]
+        boxes, labels = boxes3d["boxes"].numpy(), boxes3d["label"].numpy()
+        if not len(boxes):
+            continue
+        rects, seen = image_rects(box_corners(boxes), lidar2cam, intrinsics, dataset.image_size)
+        distance = np.linalg.norm(boxes[:, :2], axis=1)
+        band = np.searchsorted(PIXEL_BANDS, distance, side="right") - 1
+        for m in np.flatnonzero(seen[0]):
+            group = group_of.get(int(labels[m]))
+            if group is None or not 0 <= band[m] < len(PIXEL_BANDS) - 1:
+                continue
+            x0, y0, x1, y1 = rects[0, m]
+            heights, widths = sizes.setdefault((group, int(band[m])), ([], []))
+            heights.append(y1 - y0)
+            widths.append(x1 - x0)
+    return sizes
+
+
+def object_pixels_markdown(sizes: dict, split: str, image_size, camera: str = "CAM_FRONT") -> str:
+    h, w = image_size
+    lines = [
+        f"## objects in {camera} at {h} x {w} px (split `{split}`): image rectangle, median [10th-90th percentile]",
+        "",
+        "| object | distance | boxes | height (px) | width (px) | narrower than 2 px |",
+        "|---|---|---:|---|---|---:|",
+    ]
+    for group in PIXEL_GROUPS:
+        for b in range(len(PIXEL_BANDS) - 1):
+            if (group, b) not in sizes:
+                continue
+            heights, widths = (np.array(v) for v in sizes[(group, b)])
+            cells = [
+                f"{np.median(v):.1f} [{np.percentile(v, 10):.1f}-{np.percentile(v, 90):.1f}]"
+                for v in (heights, widths)
+            ]
+            lines.append(
+                f"| {group} | {PIXEL_BANDS[b]:g}-{PIXEL_BANDS[b + 1]:g} m | {len(heights)} | {cells[0]} | {cells[1]} "
+                f"| {100 * np.mean(widths < 2.0):.0f} % |"
+            )
+    return "\n".join(lines)
+
+
 def offset_statistics(dataset: SyntheticTownDataset) -> dict:
     """Per source (clean, recovery, aggregation): samples, |lateral offset| from the lane centre and
     |heading error| (mean, 90th percentile, max), standing still (< 0.5 m/s) and standing with a
@@ -216,8 +272,15 @@ def main(argv=None) -> None:
     parser.add_argument(
         "--command-grid", action="store_true", help="route-command agreement per look-ahead and end margin"
     )
+    parser.add_argument(
+        "--object-pixels", action="store_true", help="size in pixels of the objects ahead, per distance"
+    )
+    parser.add_argument("--rig", default="nuscenes", help="camera rig (conf/rig/<name>.yaml or a path)")
+    parser.add_argument("--image-size", type=int, nargs=2, default=None, metavar=("H", "W"))
     args = parser.parse_args(argv)
-    kwargs = {}
+    kwargs = {"rig": args.rig}
+    if args.image_size:
+        kwargs["image_size"] = tuple(args.image_size)
     if args.scenes is not None:
         kwargs["num_scenes"] = {args.split: args.scenes}
     if args.seed is not None:
@@ -237,6 +300,9 @@ def main(argv=None) -> None:
     print(to_markdown(split_statistics(dataset), args.split))
     if args.command_grid:
         print("\n" + command_grid_markdown(command_grid(dataset), args.split, len(dataset)))
+    if args.object_pixels:
+        sizes = object_pixels(dataset)
+        print("\n" + object_pixels_markdown(sizes, args.split, dataset.image_size))
 
 
 if __name__ == "__main__":

@@ -240,3 +240,27 @@ def test_junction_passages_are_scored_one_by_one():
     short = JunctionMonitor([(20.0, 30.0, "left")], start=0.0, length=35.0)
     short.update(34.9, False, False)
     assert short.finish(completed=True)[0]["outcome"] == "in_lane"
+
+
+@pytest.mark.slow
+def test_data_stats_object_pixels_scale_with_image_size_and_shrink_with_distance():
+    """`data_stats.py --object-pixels` (the pedestrian sizes docs/closed_loop.md quotes): a box's image
+    rectangle is the pinhole's, so doubling the image doubles every median, and farther is smaller."""
+
+    def medians(h, w):
+        command = ["scripts/data_stats.py", "--split", "val", "--scenes", "1", "--rig", "stp3"]
+        result = run_script([*command, "--image-size", str(h), str(w), "--object-pixels"], REPO)
+        assert result.returncode == 0, result.stderr[-3000:]
+        assert f"## objects in CAM_FRONT at {h} x {w} px" in result.stdout
+        rows = re.findall(
+            r"^\| (pedestrian|vehicle) \| ([\d-]+) m \| (\d+) \| ([\d.]+) \[", result.stdout, re.M
+        )
+        return {(group, band): float(height) for group, band, count, height in rows if int(count) >= 5}
+
+    small, large = medians(64, 112), medians(128, 224)
+    assert set(small) == set(large) and len(small) >= 3
+    for key in small:
+        assert large[key] == pytest.approx(2 * small[key], rel=0.1), key
+    for group in {g for g, _ in small}:
+        heights = [small[k] for k in sorted(small, key=lambda k: float(k[1].split("-")[0])) if k[0] == group]
+        assert heights == sorted(heights, reverse=True), (group, heights)
