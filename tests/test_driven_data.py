@@ -319,12 +319,13 @@ def test_aggregation_loop_runs_at_toy_size_through_its_command(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("experiment", ["driving", "driving_target"])
+@pytest.mark.parametrize("experiment", ["driving", "driving_path"])
 def test_driving_experiment_trains_on_recovery_drives(tmp_path, experiment):
-    """`python train.py experiment=driving` (and `driving_target`) at toy size: the recovery drives are
-    recorded, rendered into the train split beside the clean samples, the frozen trunk's features are
-    cached, and the run trains and evaluates. The target-point run is evaluated beside its same-input
-    baseline and its checkpoint drives closed loop reading the route's target point."""
+    """`python train.py experiment=driving` (and `driving_path`, which is `driving_target` and its
+    prior) at toy size: the recovery drives are recorded, rendered into the train split beside the
+    clean samples, the frozen trunk's features are cached, and the run trains and evaluates. The
+    target-point run is evaluated beside its same-input baseline and its checkpoint drives closed loop
+    reading the route's target point."""
     from train_helpers import TINY, run_script
 
     toy = [o for o in TINY if not o.startswith("model.backbone")] + [

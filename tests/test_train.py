@@ -47,6 +47,23 @@ def test_every_experiment_composes_and_instantiates(tmp_path):
     assert nuscenes.data.dataset._target_.endswith("NuScenesDataset") and nuscenes.model.bev_size == 200
 
 
+def test_driving_path_experiment_is_the_recipe_its_records_ran(tmp_path):
+    """The records of the selected driving recipe were trained with command-line overrides of
+    driving_target; `experiment=driving_path` must compose to the same config, tags and Hydra's
+    own run settings aside."""
+    overrides = [
+        "model.planner.prior=target_point_mlp",
+        "model.planner.prior_residual_weight=1.0",
+        "model.planner.path_read=true",
+    ]
+    named = compose_cfg("train", ["experiment=driving_path"], tmp_path / "named")
+    spelled = compose_cfg("train", ["experiment=driving_target", *overrides], tmp_path / "spelled")
+    named, spelled = (OmegaConf.to_container(c, resolve=True) for c in (named, spelled))
+    assert named.pop("tags") == [*spelled.pop("tags"), "path_read"]
+    named.pop("hydra"), spelled.pop("hydra")  # the run dir and the override list name the experiment
+    assert named == spelled
+
+
 @pytest.mark.parametrize(
     "group,choices",
     [
