@@ -27,3 +27,14 @@ def test_bad_records_are_named(tmp_path):
     (tmp_path / "record.json").write_text(json.dumps({"kind": "lunch"}))
     with pytest.raises(ValueError, match="has kind 'lunch'"):
         run_record.read_record(tmp_path)
+
+
+def test_the_cpu_is_named_with_its_family_model_and_stepping():
+    """Hosts that show one anonymised name ("AMD EPYC") for two CPU generations train differently:
+    the record and the reuse index must tell them apart."""
+    zen = "processor\t: 0\nmodel name\t: AMD EPYC\ncpu family\t: {}\nmodel\t\t: {}\nstepping\t: 1\n"
+    older, newer = run_record.cpu_model(zen.format(25, 17)), run_record.cpu_model(zen.format(26, 2))
+    assert newer == "AMD EPYC (cpu family 26, model 2, stepping 1)" and older != newer
+    second = zen.format(26, 2) + "\nprocessor\t: 1\nmodel name\t: Other\n"
+    assert run_record.cpu_model(second) == newer  # the first processor's fields
+    assert run_record.cpu_model("model name\t: Apple M3\n") == "Apple M3"  # no numbers to add

@@ -16,8 +16,9 @@ fingerprint of old runs); so is the dataset node, against its `_target_` class's
 defaults (`data.dataset.rig: nuscenes` spelt out equals a config from before the key existed). The
 seed is part of it: each seed is its own run. Code is not: a twin trained at another git commit is
 reused unless `reuse.same_code=true`; both commits are recorded in `reused.json`. The machine is: by
-default (`reuse.same_machine=true`) only a run on the same CPU model is a twin, since training is not
-bit-reproducible across CPUs.
+default (`reuse.same_machine=true`) only a run on the same CPU (model name, family, model and
+stepping: `uad.benchmarks.machine.cpu_model`) is a twin, since training is not bit-reproducible
+across CPUs.
 
 Index: `<reuse.index_dir>/<fingerprint>.json` (default `${paths.log_dir}/run_index`), written when a run
 has finished its evaluation; an entry whose run directory no longer holds metrics.json is ignored.

@@ -9,14 +9,24 @@ from pathlib import Path
 import torch
 
 
-def cpu_model() -> str:
+def cpu_model(cpuinfo: str | None = None) -> str:
+    """The CPU's model name and, where /proc/cpuinfo gives them, its family, model and stepping.
+
+    Why the numbers: virtual machines may show one anonymised name ("AMD EPYC") for several CPU
+    generations, and a seeded fit in one thread already differs between them (the target-point prior
+    of `experiment=driving_target` at one commit and seed: val L2 0.833 m on one such host, 0.837 m
+    on another), so runs that name only the model would pass for twins."""
     try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
+        text = cpuinfo if cpuinfo is not None else Path("/proc/cpuinfo").read_text()
     except OSError:
-        pass
-    return platform.processor() or platform.machine()
+        text = ""
+    fields = {}
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        fields.setdefault(key.strip(), value.strip())  # the first processor's
+    name = fields.get("model name") or platform.processor() or platform.machine()
+    numbers = [f"{k} {fields[k]}" for k in ("cpu family", "model", "stepping") if fields.get(k)]
+    return f"{name} ({', '.join(numbers)})" if numbers else name
 
 
 def machine_info(device: torch.device) -> dict:
