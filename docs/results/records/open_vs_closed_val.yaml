@@ -24,3 +24,6 @@ rows:
   - {name: "driving_target + prior, residual weight 1, path read, braking mode, seed 1", open_loop: docs/results/records/train/driving_target_brake_seed1.json, closed_loop: docs/results/records/closed_loop/driving_target_brake_seed1_val.json}
   - {name: "driving_target + prior, residual weight 1, path read, braking mode, seed 2", open_loop: docs/results/records/train/driving_target_brake_seed2.json, closed_loop: docs/results/records/closed_loop/driving_target_brake_seed2_val.json}
   - {name: "driving_target + prior, residual weight 1, path read, braking mode (pos. weight 11), seed 2", open_loop: docs/results/records/train/driving_target_brake_pw11_seed2.json, closed_loop: docs/results/records/closed_loop/driving_target_brake_pw11_seed2_val.json}
+  - {name: "driving_path (retrained 2026-12-24), seed 1", open_loop: docs/results/records/train/driving_path_seed1.json, closed_loop: docs/results/records/closed_loop/driving_path_seed1_val.json}
+  - {name: "driving_path (retrained 2026-12-24), seed 2", open_loop: docs/results/records/train/driving_path_seed2.json, closed_loop: docs/results/records/closed_loop/driving_path_seed2_val.json}
+  - {name: "driving_path (retrained 2026-12-24), seed 3", open_loop: docs/results/records/train/driving_path_seed3.json, closed_loop: docs/results/records/closed_loop/driving_path_seed3_val.json}
