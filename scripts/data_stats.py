@@ -43,6 +43,8 @@ GRID_LOOKAHEADS = (0.0, 10.0, 20.0, 30.0)  # m
 GRID_END_MARGINS = (0.0, 2.0, 4.0, 6.0, 8.0, 10.0)  # m
 GRID_LOOKAHEAD_TIMES = (1.0, 1.5, 2.0)  # s x the expert's speed, at end margin 0
 PIXEL_BANDS = (0.0, 10.0, 20.0, 30.0, 40.0, 60.0)  # m from the ego to a box centre
+# narrower than uad.classes.CLASS_TO_GROUP's "vehicle" on purpose: the cars, trucks, buses and trailers
+# a plan brakes behind, not the town's construction vehicles and motorcycles
 PIXEL_GROUPS = {"pedestrian": ("pedestrian",), "vehicle": ("car", "truck", "bus", "trailer")}
 
 

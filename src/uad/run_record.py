@@ -4,10 +4,10 @@ Every `train.py`, `eval.py` and `scripts/closed_loop.py` run writes `record.json
 directory: the kind of run, the command line, the git commit it started from (and whether the tree
 had uncommitted changes then), the seed, the budget (steps asked for and done, wall seconds), the
 machine (CPU model with its family, model and stepping, cores, torch version and threads, GPU), the
-config fingerprint (`uad.run_reuse`) where a training config has one, and the run's metrics (flat). Training is not bit-reproducible across CPUs, so two
-runs of one recipe and seed on two machines are two records, never one number. A results document
-quotes records copied into the repository (`docs/results/records/`), each with the command that
-regenerates the table it stands in.
+config fingerprint (`uad.run_reuse`) where a training config has one, and the run's metrics (flat).
+Training is not bit-reproducible across CPUs, so two runs of one recipe and seed on two machines are
+two records, never one number. A results document quotes records copied into the repository
+(`docs/results/records/`), each with the command that regenerates the table it stands in.
 """
 
 from __future__ import annotations
