@@ -13,6 +13,7 @@ often the closed-loop route command (next manoeuvre within 10 m) agrees with the
 `--recovery N` (train split) adds N recovery drives (`data.dataset.recovery`, recorded once into
 `--driven-dir`) and `--driven <round files>` aggregation rounds, and prints how far the samples of each
 source lie from the lane centre, their heading error and how many stand still with a plan that sets off.
+`--crossers N` adds N pedestrians crossing the ego's route to every train scene (`data.dataset.crossers`).
 
 `--command-grid` adds how often the route command agrees with the UniAD command for each look-ahead d
 and end margin e of `uad.closed_loop.command` (and for look-aheads proportional to the expert's
@@ -271,6 +272,7 @@ def main(argv=None) -> None:
     parser.add_argument("--recovery", type=int, default=0, help="recovery drives added to the train split")
     parser.add_argument("--driven-dir", default="logs/driven", help="where recovery rounds are kept")
     parser.add_argument("--driven", nargs="*", default=[], help="drive round files added to the train split")
+    parser.add_argument("--crossers", type=int, default=0, help="extra route crossers per train scene")
     parser.add_argument(
         "--command-grid", action="store_true", help="route-command agreement per look-ahead and end margin"
     )
@@ -295,6 +297,8 @@ def main(argv=None) -> None:
         kwargs["recovery"] = {"episodes": args.recovery, "dir": args.driven_dir}
     if args.driven:
         kwargs["driven"] = args.driven
+    if args.crossers:
+        kwargs["crossers"] = args.crossers
     dataset = SyntheticTownDataset(split=args.split, **kwargs)
     if dataset.rounds:  # the split statistics below read the clean samples only
         print(offsets_markdown(offset_statistics(dataset)) + "\n")

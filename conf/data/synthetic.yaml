@@ -23,6 +23,7 @@ dataset:
   recovery: null            # train split only: the expert's disturbed drives (uad.closed_loop.recovery.RecoveryConfig), e.g. {episodes: 48}
   raster_splits: [train, val, test] # splits whose samples carry the evaluation rasters (occupancy, road boundary: a third of a sample's cost)
   target_point: null        # metres of route ahead: every sample gets the route's target point (a non-camera input, uad.data.synthetic.target_point); null = off
+  crossers: 0               # train split only: extra pedestrians crossing the ego's route per scene (uad.data.synthetic.spawn)
   driven: []                # train split only: drive round files added to it (e.g. aggregation rounds, scripts/aggregate.py)
 labeler: ${labels}          # PretextLabeler (config group labels/) or null: no rois / bev_mask
 batch_size: 4               # training batch size

@@ -46,6 +46,7 @@ class DriveRecording:
             "seed": int(spec.seed),
             "index": int(spec.index),
             "variation": int(spec.variation),
+            **({"crossers": int(spec.crossers)} if spec.crossers else {}),  # absent = 0 (earlier rounds)
             "length": float(spec.length),
             "yield_time": float(yield_time),
             "warmup_steps": int(warmup_steps),

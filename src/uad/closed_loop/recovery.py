@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +33,7 @@ class RecoveryConfig:
     first_index: int = 1000  # first scene index scanned (the clean train split uses 0 ... 47)
     length: float = 150.0  # m per drive
     min_turns: int = 1  # left/right turns a drive's route must hold
+    crossers: int = 0  # extra walkers crossing each drive's route (as `data.dataset.crossers`)
     share: float = 1.0  # share of disturbed drives (the rest: the expert through the controller, clean)
     seed: int = 0  # stream of the disturbances (with the route)
     workers: int = 2  # drives recorded in parallel processes (same files as serial)
@@ -46,9 +47,13 @@ class RecoveryConfig:
             raise ValueError(
                 f"recovery: need episodes >= 0 and share in [0, 1], got {self.episodes}, {self.share}"
             )
+        if self.crossers < 0:
+            raise ValueError(f"recovery: crossers must be >= 0, got {self.crossers}")
 
     def key(self) -> str:
         spec = {k: v for k, v in asdict(self).items() if k not in ("workers", "dir")}
+        if not self.crossers:
+            del spec["crossers"]  # the round files recorded before the option keep their names
         text = json.dumps({"version": RECORDING_VERSION, **spec}, sort_keys=True, default=list)
         return hashlib.sha1(text.encode()).hexdigest()[:12]
 
@@ -65,7 +70,8 @@ def recovery_routes(config: RecoveryConfig) -> list:
         min_turns=config.min_turns,
         reserved_seeds=(),
     )
-    return build_route_set(routes, limit=50 * config.episodes + 100)
+    specs = build_route_set(routes, limit=50 * config.episodes + 100)
+    return [replace(spec, crossers=config.crossers) for spec in specs]
 
 
 def record_drive(spec, config: RecoveryConfig, sim: ClosedLoopConfig) -> dict:

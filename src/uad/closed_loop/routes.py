@@ -29,6 +29,7 @@ class RouteSpec:
     length: float
     variation: int = 0  # > 0: the same route with other traffic (TownWorld)
     turns: tuple = ()  # kinds of the turns within the scored length, in order (for the report)
+    crossers: int = 0  # extra walkers crossing the route (TownWorld; recovery drives on training towns)
 
 
 @dataclass

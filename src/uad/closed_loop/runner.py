@@ -169,7 +169,7 @@ def run_route(
     statuses, plans = [], []  # per tick, for the departure share (uad.closed_loop.situations)
     ticks = []  # per tick, what the agent saw and planned (the route JSON's `ticks`)
     start = time.perf_counter()
-    world = TownWorld(spec.seed, spec.index, spec.variation, cfg.yield_time)
+    world = TownWorld(spec.seed, spec.index, spec.variation, cfg.yield_time, crossers=spec.crossers)
     observer = Observer(agent.image_size, agent.queue_length, agent.reads_images, cfg.render_range, agent.rig)
     warm = int(round(WARMUP / DT))
     history = {warm - k * cfg.plan_every for k in range(1, agent.queue_length)}  # steps at -0.5 s, -1 s, ...

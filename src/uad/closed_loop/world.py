@@ -16,7 +16,8 @@ touched; its pieces are reused). It then steps at 10 Hz like `simulate_scene`, e
 Before the agent takes over, `WARMUP` seconds run with the ego as the town's expert (its IDM mover on
 the route), as in the data, so traffic has settled and the agent has real history frames.
 `variation` > 0 redraws the actors (not the roads, route or buildings) from the stream
-[seed, index, variation]: the same route with other traffic. `reactive=False` drops the last two
+[seed, index, variation]: the same route with other traffic. `crossers` > 0 adds that many walkers
+crossing the route, as `simulate_scene(crossers=...)` does (the recovery option of the same name). `reactive=False` drops the last two
 differences: with the ego left to `step_as_expert` the world then replays `simulate_scene` exactly
 (a test pins it), which is how the reuse of the town's pieces is checked.
 """
@@ -38,7 +39,7 @@ from uad.data.synthetic.map import map_raster
 from uad.data.synthetic.polyline import pad_paths
 from uad.data.synthetic.roads import generate_network
 from uad.data.synthetic.simulation import DT, GROUP_REASON, WARMUP
-from uad.data.synthetic.spawn import spawn
+from uad.data.synthetic.spawn import crossers_rng, spawn
 from uad.data.synthetic.traffic import Movers, Objects, step_movers
 
 # s: the expert looks this far ahead at crossing pedestrians (its rollouts and, in closed loop, its warm-up)
@@ -54,18 +55,27 @@ FUTURE_RANGE = 50.0  # m: the vehicles whose future the expert foresees
 
 class TownWorld:
     def __init__(
-        self, seed: int, index: int, variation: int = 0, yield_time: float = 2.0, reactive: bool = True
+        self,
+        seed: int,
+        index: int,
+        variation: int = 0,
+        yield_time: float = 2.0,
+        reactive: bool = True,
+        crossers: int = 0,
     ):
         rng = np.random.default_rng([int(seed), int(index)])
         self.reactive = bool(reactive)
         self.network = generate_network(rng)
         ego = plan_ego(self.network, rng)
-        spawned = spawn(self.network, rng, ego.route, ego.v_init, ego.v0)
+        extra = crossers_rng(seed, index, variation)
+        spawned = spawn(self.network, rng, ego.route, ego.v_init, ego.v0, 0 if variation else crossers, extra)
         self.buildings, self.building_colours = generate_buildings(self.network, rng)
         if variation:
             other = np.random.default_rng([int(seed), int(index), int(variation)])
-            spawned = spawn(self.network, other, ego.route, ego.v_init, ego.v0)
-        self.name = f"town-{seed}-{index:04d}" + (f"-v{variation}" if variation else "")
+            spawned = spawn(self.network, other, ego.route, ego.v_init, ego.v0, crossers, extra)
+        self.name = (
+            f"town-{seed}-{index:04d}" + (f"-v{variation}" if variation else "") + (f"-c{crossers}" if crossers else "")
+        )
         self.route = ego.route
         self.raster = map_raster(self.network)
         self.labels, self.sizes, self.colours = spawned.actors.arrays()

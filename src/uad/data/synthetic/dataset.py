@@ -14,6 +14,8 @@ round file) and `driven` (paths of drive rounds, e.g. on-policy aggregation roun
 ego's actual state. Val and test never read them, so their samples stay exactly as without.
 With `target_point` (a distance in metres, default off) every sample also gets the route's target
 point (`uad.data.synthetic.target_point`), a non-camera input some models and baselines read.
+`crossers` (default 0) adds that many pedestrians crossing the ego's route to every train scene (more
+of the situations only the cameras resolve); val and test scenes never get them.
 """
 
 from __future__ import annotations
@@ -95,6 +97,7 @@ class SyntheticTownDataset(Dataset):
         driven: list | None = None,
         raster_splits=("train", "val", "test"),
         target_point: float | None = None,
+        crossers: int = 0,
     ):
         num_scenes = dict(DEFAULT_SCENES if num_scenes is None else num_scenes)
         seeds = dict(DEFAULT_SEEDS if seeds is None else seeds)
@@ -120,7 +123,11 @@ class SyntheticTownDataset(Dataset):
             )
         if len(image_size) != 2:
             raise ValueError(f"synthetic town: image_size must be [H, W], got {list(image_size)}")
+        if int(crossers) < 0:
+            raise ValueError(f"synthetic town: crossers must be >= 0, got {crossers}")
         self.split, self.labeler = split, labeler
+        # extra route crossers: the train split's scenes only, so val/test stay the scenes of every table
+        self.crossers = int(crossers) if split == "train" else 0
         self.target_distance = check_distance(target_point, "synthetic town")
         self.image_size = (int(image_size[0]), int(image_size[1]))
         self.queue_length, self.num_scenes, self.seed = (
@@ -140,6 +147,8 @@ class SyntheticTownDataset(Dataset):
         tag = f"{split}-{self.seed}-{self.image_size[0]}x{self.image_size[1]}-q{self.queue_length}-{occupancy_classes}-r{box_range:g}"
         if not self.rasters:
             tag += "-norasters"
+        if self.crossers:
+            tag += f"-crossers{self.crossers}"
         if self.rig.rig != load_rig("nuscenes"):  # the default rig keeps the cache tags of earlier runs
             tag += f"-rig-{self.rig.rig.name}-{hashlib.sha1(repr(self.rig.rig).encode()).hexdigest()[:8]}"
         self.cache = SampleCache(cache_dir, tag) if cache_dir else None
@@ -197,7 +206,7 @@ class SyntheticTownDataset(Dataset):
             scene = replay(self.rounds[index[1]]["episodes"][index[2]])
         else:
             scene = simulate_scene(
-                self.seed, index, name=f"town-{self.split}-{index:04d}", keyframes=KEYFRAMES
+                self.seed, index, name=self._scene_name(index), keyframes=KEYFRAMES, crossers=self.crossers
             )
         self.timings["simulate"] += time.perf_counter() - start
         self._scenes[index] = scene
@@ -225,7 +234,10 @@ class SyntheticTownDataset(Dataset):
         if isinstance(scene_index, tuple):
             episode = self.rounds[scene_index[1]]["episodes"][scene_index[2]]
             return f"driven-{episode_key(episode)}-{frame:03d}"
-        return f"town-{self.split}-{scene_index:04d}-{frame:02d}"
+        return f"{self._scene_name(scene_index)}-{frame:02d}"
+
+    def _scene_name(self, index: int) -> str:
+        return f"town-{self.split}-{index:04d}" + (f"-c{self.crossers}" if self.crossers else "")
 
     def __getitem__(self, index: int) -> dict:
         with single_thread():

@@ -48,7 +48,8 @@ class DrivenScene(Scene):
 def episode_key(episode: dict) -> str:
     """A short content hash of an episode: the cache token of its samples (a re-recorded drive that
     differs gets new tokens, never stale pixels)."""
-    text = json.dumps({k: episode[k] for k in ("seed", "index", "variation", "poses", "ticks")})
+    keys = ("seed", "index", "variation", "crossers", "poses", "ticks")  # no "crossers": as in earlier rounds
+    text = json.dumps({k: episode[k] for k in keys if k in episode})
     return hashlib.sha1(text.encode()).hexdigest()[:12]
 
 
@@ -89,7 +90,13 @@ def replay(episode: dict) -> DrivenScene:
     from uad.closed_loop.observation import ego_status
     from uad.closed_loop.world import TownWorld
 
-    world = TownWorld(episode["seed"], episode["index"], episode["variation"], episode["yield_time"])
+    world = TownWorld(
+        episode["seed"],
+        episode["index"],
+        episode["variation"],
+        episode["yield_time"],
+        crossers=int(episode.get("crossers", 0)),
+    )
     every, warm = int(episode["plan_every"]), int(episode["warmup_steps"])
     if warm % every:
         raise ValueError(f"driven episode {episode.get('name')}: warm-up {warm} is not a multiple of {every}")

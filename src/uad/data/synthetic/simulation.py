@@ -3,6 +3,8 @@
 `simulate_scene(seed, index)` is a pure function of its arguments (one `numpy.random.default_rng([seed,
 index])` stream, no global RNG), so every worker can rebuild any scene and get the same bits. The
 simulation starts `WARMUP` seconds before the first keyframe so that traffic has settled.
+`crossers` > 0 adds that many pedestrians crossing the ego's route, from a stream of their own, so the
+rest of the scene is bit-identical to the one without them (the train option `data.dataset.crossers`).
 Actor states are kept at keyframes (what samples need); the ego is kept at 10 Hz for its kinematics.
 """
 
@@ -27,7 +29,7 @@ from uad.data.synthetic.map import MapRaster, map_raster, road_polygons
 from uad.data.synthetic.pedestrians import walker_tracks
 from uad.data.synthetic.polyline import pad_paths
 from uad.data.synthetic.roads import RoadNetwork, Route, generate_network
-from uad.data.synthetic.spawn import spawn
+from uad.data.synthetic.spawn import crossers_rng, spawn
 from uad.data.synthetic.traffic import REASONS, Movers, Objects, step_movers
 
 DT, KEYFRAME_EVERY, KEYFRAMES, WARMUP = 0.1, 5, 40, 3.0
@@ -63,11 +65,13 @@ class Scene:
         return len(self.keyframe_steps)
 
 
-def simulate_scene(seed: int, index: int, name: str | None = None, keyframes: int = KEYFRAMES) -> Scene:
+def simulate_scene(
+    seed: int, index: int, name: str | None = None, keyframes: int = KEYFRAMES, crossers: int = 0
+) -> Scene:
     rng = np.random.default_rng([int(seed), int(index)])
     net = generate_network(rng)
     ego = plan_ego(net, rng)
-    spawned = spawn(net, rng, ego.route, ego.v_init, ego.v0)
+    spawned = spawn(net, rng, ego.route, ego.v_init, ego.v0, crossers, crossers_rng(seed, index))
     buildings, building_colours = generate_buildings(net, rng)
     warm = int(round(WARMUP / DT))
     steps = warm + (keyframes - 1) * KEYFRAME_EVERY + 1

@@ -15,6 +15,7 @@ from uad.data.synthetic.polyline import Path
 from uad.data.synthetic.roads import JUNCTION, LANE_WIDTH, ROAD_HALF, RoadNetwork, Route, random_route
 
 LEADERS = (("car", 0.8), ("motorcycle", 0.1), ("bicycle", 0.1))
+CROSSERS_STREAM = 7919  # the extra route crossers' stream: [seed, index, variation, CROSSERS_STREAM]
 PARK_OFFSET = (
     ROAD_HALF + 0.6 - LANE_WIDTH / 2
 )  # parked-car centre, right of the lane centre (half on the kerb)
@@ -26,6 +27,11 @@ class Spawned:
     vehicles: list = field(default_factory=list)  # (actor, path, s0, v_init, v0, stop_s, stop_time)
     statics: list = field(default_factory=list)  # (actor, x, y, yaw)
     walkers: list = field(default_factory=list)  # (actor, Walker)
+
+
+def crossers_rng(seed: int, index: int, variation: int = 0) -> np.random.Generator:
+    """The stream of scene (seed, index, variation)'s extra route crossers (`spawn(crossers=...)`)."""
+    return np.random.default_rng([int(seed), int(index), int(variation), CROSSERS_STREAM])
 
 
 def lane_pose(net: RoadNetwork, lane: tuple, p: float, right: float = 0.0):
@@ -44,7 +50,21 @@ def _on_route_lane(route: Route, rng: np.random.Generator, lo: float, hi: float,
     return None
 
 
-def spawn(net: RoadNetwork, rng: np.random.Generator, ego: Route, ego_v: float, ego_v0: float) -> Spawned:
+def spawn(
+    net: RoadNetwork,
+    rng: np.random.Generator,
+    ego: Route,
+    ego_v: float,
+    ego_v0: float,
+    crossers: int = 0,
+    crossers_rng: np.random.Generator | None = None,
+) -> Spawned:
+    """The scene's actors from `rng`; `crossers` > 0 adds that many walkers crossing the ego's route,
+    drawn from `crossers_rng` after everything else, so the rest of the scene is as without them."""
+    if crossers < 0:
+        raise ValueError(f"spawn: crossers must be >= 0, got {crossers}")
+    if crossers and crossers_rng is None:
+        raise ValueError("spawn: crossers > 0 needs crossers_rng (a stream of their own)")
     out = Spawned()
     taken = [ego.path.points[0]]
 
@@ -102,6 +122,8 @@ def spawn(net: RoadNetwork, rng: np.random.Generator, ego: Route, ego_v: float, 
             out.statics.append((out.actors.add(rng, pick_class(rng, PARKED_VEHICLES)), *xy, yaw))
     _road_works(net, rng, ego, out, near, taken)
     _pedestrians(net, rng, ego, out, near, ego_v, ego_v0)
+    if crossers:
+        _route_crossers(net, crossers_rng, ego, out, ego_v, ego_v0, crossers)
     return out
 
 
@@ -129,21 +151,7 @@ def _road_works(net, rng, ego, out, near, taken):
 
 def _pedestrians(net, rng, ego, out, near, ego_v, ego_v0):
     """Walkers on the sidewalks; some cross ahead of the ego roughly when it gets there."""
-    v_nominal = 0.5 * (ego_v + ego_v0) + 0.5
-    for _ in range(int(rng.choice(4, p=[0.2, 0.35, 0.3, 0.15]))):
-        pick = _on_route_lane(ego, rng, 20.0, 200.0, 10.0)
-        if pick is None:
-            continue
-        s, (u, v, e), p = pick
-        base = Path.from_points(net.centerline(u, v, e))
-        speed = rng.uniform(0.8, 1.4) if rng.random() < 0.5 else 0.0
-        t_cross = s / v_nominal - 3.0 - rng.uniform(0.5, 4.5)
-        direction = float(rng.choice([-1.0, 1.0]))
-        s0 = JUNCTION + p - direction * speed * t_cross
-        walker = Walker(
-            base, float(rng.choice([-1.0, 1.0])), s0, direction, speed, t_cross, rng.uniform(1.1, 1.6)
-        )
-        out.walkers.append((out.actors.add(rng, "pedestrian"), walker))
+    _route_crossers(net, rng, ego, out, ego_v, ego_v0, int(rng.choice(4, p=[0.2, 0.35, 0.3, 0.15])))
     for _ in range(int(rng.integers(8, 19))):
         u, v, e = near[int(rng.integers(len(near)))]
         base = Path.from_points(net.centerline(u, v, e))
@@ -157,5 +165,25 @@ def _pedestrians(net, rng, ego, out, near, ego_v, ego_v0):
             speed,
             t_cross,
             rng.uniform(1.1, 1.6),
+        )
+        out.walkers.append((out.actors.add(rng, "pedestrian"), walker))
+
+
+def _route_crossers(net, rng, ego, out, ego_v, ego_v0, count: int):
+    """`count` walkers on the ego route's sidewalks that cross ahead of it roughly when it gets there
+    (3.5-7.5 s before the expert's nominal arrival); half walk the sidewalk before, half stand."""
+    v_nominal = 0.5 * (ego_v + ego_v0) + 0.5
+    for _ in range(count):
+        pick = _on_route_lane(ego, rng, 20.0, 200.0, 10.0)
+        if pick is None:
+            continue
+        s, (u, v, e), p = pick
+        base = Path.from_points(net.centerline(u, v, e))
+        speed = rng.uniform(0.8, 1.4) if rng.random() < 0.5 else 0.0
+        t_cross = s / v_nominal - 3.0 - rng.uniform(0.5, 4.5)
+        direction = float(rng.choice([-1.0, 1.0]))
+        s0 = JUNCTION + p - direction * speed * t_cross
+        walker = Walker(
+            base, float(rng.choice([-1.0, 1.0])), s0, direction, speed, t_cross, rng.uniform(1.1, 1.6)
         )
         out.walkers.append((out.actors.add(rng, "pedestrian"), walker))
