@@ -319,10 +319,10 @@ def test_aggregation_loop_runs_at_toy_size_through_its_command(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("experiment", ["driving", "driving_path"])
+@pytest.mark.parametrize("experiment", ["driving", "driving_path", "driving_crossers"])
 def test_driving_experiment_trains_on_recovery_drives(tmp_path, experiment):
     """`python train.py experiment=driving` (and `driving_path`, which is `driving_target` and its
-    prior) at toy size: the recovery drives are recorded, rendered into the train split beside the
+    prior, and `driving_crossers`, which is `driving_path` with more route crossers) at toy size: the recovery drives are recorded, rendered into the train split beside the
     clean samples, the frozen trunk's features are cached, and the run trains and evaluates. The
     target-point run is evaluated beside its same-input baseline and its checkpoint drives closed loop
     reading the route's target point."""
@@ -358,7 +358,10 @@ def test_driving_experiment_trains_on_recovery_drives(tmp_path, experiment):
     assert "recording 1 recovery drives on town seed 1001" in proc.stdout + proc.stderr
     assert len(list((tmp_path / "cache" / "synthetic").rglob("driven-*.pt"))) >= 1
     assert "NoAvg" in proc.stdout + proc.stderr and ticks > 0
-    if experiment == "driving":
+    if experiment == "driving_crossers":  # the recovery drive and the clean scenes hold the crossers
+        assert load_round(round_file)["episodes"][0]["crossers"] == 3
+        assert len(list((tmp_path / "cache" / "synthetic").rglob("town-train-*-c3-*.pt"))) >= 1
+    if experiment != "driving_path":
         return
     metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
     assert metrics["same_input_baseline"] == "target_point_mlp", metrics["same_input_baseline"]
