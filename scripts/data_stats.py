@@ -13,7 +13,8 @@ often the closed-loop route command (next manoeuvre within 10 m) agrees with the
 `--recovery N` (train split) adds N recovery drives (`data.dataset.recovery`, recorded once into
 `--driven-dir`) and `--driven <round files>` aggregation rounds, and prints how far the samples of each
 source lie from the lane centre, their heading error and how many stand still with a plan that sets off.
-`--crossers N` adds N pedestrians crossing the ego's route to every train scene (`data.dataset.crossers`).
+`--crossers N` adds N pedestrians crossing the ego's route to every train scene and recovery drive
+(`data.dataset.crossers`, `data.dataset.recovery.crossers`).
 
 `--command-grid` adds how often the route command agrees with the UniAD command for each look-ahead d
 and end margin e of `uad.closed_loop.command` (and for look-aheads proportional to the expert's
@@ -294,7 +295,7 @@ def main(argv=None) -> None:
     if "seeds" in kwargs and "num_scenes" not in kwargs:
         kwargs["num_scenes"] = {args.split: {"train": 48}.get(args.split, 8)}
     if args.recovery:
-        kwargs["recovery"] = {"episodes": args.recovery, "dir": args.driven_dir}
+        kwargs["recovery"] = {"episodes": args.recovery, "dir": args.driven_dir, "crossers": args.crossers}
     if args.driven:
         kwargs["driven"] = args.driven
     if args.crossers:
