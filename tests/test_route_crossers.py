@@ -106,3 +106,22 @@ def test_a_recovery_drive_with_crossers_replays_with_them(tmp_path):
     assert len(scene.labels) > len(plain.labels)
     world = TownWorld(spec.seed, spec.index, crossers=2)
     assert len(world.labels) == len(scene.labels)
+
+
+def test_baselines_fitted_on_a_run_see_its_crossers(tmp_path):
+    """`baselines_fit.run=checkpoint` fits the same-input baselines on the run's own train samples, so
+    a run trained with crossers gets baselines fitted with them (the prior it is paired with)."""
+    from omegaconf import OmegaConf
+
+    from uad.closed_loop.agents import fit_inputs
+
+    data = {"num_scenes": {"train": 1, "val": 1, "test": 1}, "crossers": 2, "driven": []}
+    OmegaConf.save({"data": {"dataset": data}}, tmp_path / "config_resolved.yaml")
+    same = fit_inputs("train", run_dir=tmp_path)
+    want = SyntheticTownDataset(
+        "train", num_scenes={"train": 1}, crossers=2, target_point=20.0
+    ).planning_inputs()
+    plain = fit_inputs("train", 1)
+    assert torch.equal(same["gt_traj"], want["gt_traj"]) and not torch.equal(
+        same["gt_traj"], plain["gt_traj"]
+    )

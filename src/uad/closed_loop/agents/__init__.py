@@ -44,6 +44,7 @@ RUN_DATA_KEYS = (
     "recovery",
     "driven",
     "target_point",
+    "crossers",
 )
 
 
