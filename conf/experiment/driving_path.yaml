@@ -1,5 +1,5 @@
 # @package _global_
-# python train.py experiment=driving_path     (the driving recipe selected on the val routes)
+# python train.py experiment=driving_path     (the driving recipe selected on the val routes until driving_crossers)
 # `experiment=driving_target` with the three planner choices the validation routes selected
 # (docs/closed_loop.md, "The head reads the BEV along the prior's path"): the plan is the frozen
 # target-point MLP's (fitted on the same data) plus the head's correction, imitation weighted by how
