@@ -17,9 +17,9 @@ Before the agent takes over, `WARMUP` seconds run with the ego as the town's exp
 the route), as in the data, so traffic has settled and the agent has real history frames.
 `variation` > 0 redraws the actors (not the roads, route or buildings) from the stream
 [seed, index, variation]: the same route with other traffic. `crossers` > 0 adds that many walkers
-crossing the route, as `simulate_scene(crossers=...)` does (the recovery option of the same name). `reactive=False` drops the last two
-differences: with the ego left to `step_as_expert` the world then replays `simulate_scene` exactly
-(a test pins it), which is how the reuse of the town's pieces is checked.
+crossing the route, as `simulate_scene(crossers=...)` does (the recovery option of the same name).
+`reactive=False` drops the last two differences: with the ego left to `step_as_expert` the world then
+replays `simulate_scene` exactly (a test pins it), which is how the reuse of the town's pieces is checked.
 """
 
 from __future__ import annotations
