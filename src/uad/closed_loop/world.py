@@ -73,11 +73,7 @@ class TownWorld:
         if variation:
             other = np.random.default_rng([int(seed), int(index), int(variation)])
             spawned = spawn(self.network, other, ego.route, ego.v_init, ego.v0, crossers, extra)
-        self.name = (
-            f"town-{seed}-{index:04d}"
-            + (f"-v{variation}" if variation else "")
-            + (f"-c{crossers}" if crossers else "")
-        )
+        self.name = f"town-{seed}-{index:04d}" + (f"-v{variation}" if variation else "")
         self.route = ego.route
         self.raster = map_raster(self.network)
         self.labels, self.sizes, self.colours = spawned.actors.arrays()
