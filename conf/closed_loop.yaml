@@ -18,6 +18,9 @@ agent: all
 routes: default           # a key of route_sets below
 seed: null                # the learned baselines' fit and torch; null = the checkpoint's training seed (0 without one); the routes are fixed by route_sets
 queue_length: 2           # frames per batch for a checkpoint whose run dir has no config_resolved.yaml
+# inference settings of the uad agent's model over its checkpoint's (uad.checkpoint.INFERENCE_KEYS),
+# e.g. +uad_model.ground_contact.stop_threshold=0.5 (the ground-contact stop, docs/closed_loop.md)
+uad_model: {}
 animate: true             # one GIF per agent and route
 workers: 1                # routes driven in parallel worker processes (the same results as 1)
 animation:

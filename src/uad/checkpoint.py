@@ -54,12 +54,20 @@ def flatten(d: dict, prefix: str = "") -> dict:
 
 # keys that say where weights came from or how the model runs, not what it computes: a checkpoint
 # trained on another machine or with compile on still matches
+# model settings read at evaluation and driving only (no weight depends on them): the closed-loop
+# agent may set them over its checkpoint's (closed_loop.yaml's `uad_model`)
+INFERENCE_KEYS = (
+    "ground_contact.stop_threshold",
+    "ground_contact.stop_half_width",
+    "ground_contact.stop_margin",
+)
 NON_ARCHITECTURE_KEYS = (
     "backbone.checkpoint",
     "backbone.weights_dir",
     "backbone.trunk_cache",
     "compile",
     "channels_last",
+    *INFERENCE_KEYS,
 )
 
 

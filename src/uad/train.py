@@ -149,14 +149,32 @@ def _checkpoint_to_evaluate(trainer: L.Trainer, output_dir: Path) -> str:
 
 def init_weights(lit: UADLitModule, ckpt_path: str, model_cfg: dict) -> None:
     """`init_from`: start the fit from a checkpoint's model weights (a fresh optimiser, schedule and
-    step count: fine-tuning, e.g. an aggregation round), refusing a checkpoint of another architecture."""
+    step count: fine-tuning, e.g. an aggregation round), refusing a checkpoint of another architecture.
+    The one difference allowed is a head the checkpoint lacks (`ADDABLE_HEADS`): it starts fresh."""
     checkpoint = load_checkpoint(ckpt_path)
     diffs = config_differences(checkpoint["hyper_parameters"]["model"], model_cfg)
-    if diffs:
-        raise ValueError(f"init_from={ckpt_path}: its model config differs:\n  " + "\n  ".join(diffs))
+    added = [h for h, key in ADDABLE_HEADS.items() if any(d.startswith(f"model.{key}.") for d in diffs)]
+    others = [d for d in diffs if not any(d.startswith(f"model.{ADDABLE_HEADS[h]}.") for h in added)]
+    if others:
+        raise ValueError(f"init_from={ckpt_path}: its model config differs:\n  " + "\n  ".join(others))
     state = {k[len("model.") :]: v for k, v in checkpoint["state_dict"].items() if k.startswith("model.")}
-    lit.model.load_state_dict(state)
-    rank_zero_info(f"model weights initialised from {ckpt_path}")
+    if any(k.split(".")[0] in added for k in state):
+        raise ValueError(
+            f"init_from={ckpt_path}: it already has the head(s) {added}, with other settings:\n  "
+            + "\n  ".join(diffs)
+        )
+    missing, unexpected = lit.model.load_state_dict(state, strict=not added)
+    if unexpected or any(k.split(".")[0] not in added for k in missing):
+        raise ValueError(
+            f"init_from={ckpt_path}: weights do not match (missing {missing}, unexpected {unexpected})"
+        )
+    rank_zero_info(
+        f"model weights initialised from {ckpt_path}" + (f"; new head(s) {added}" if added else "")
+    )
+
+
+# heads a fine-tune may add to a checkpoint that lacks them: module name -> its model config key
+ADDABLE_HEADS = {"contact": "ground_contact"}
 
 
 def _continue_run(cfg: DictConfig, ckpt_path: str, model_cfg: dict) -> None:

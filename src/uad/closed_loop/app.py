@@ -64,7 +64,10 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
         log(f"fitting the non-visual baselines on {where} ...")
         return fit_inputs(fit.split, fit.get("num_scenes"), run)
 
-    agents = build_agents(names, ckpt, seed, fitted, int(cfg.queue_length), fit_target_distance(run))
+    uad_model = OmegaConf.to_container(cfg.get("uad_model") or {}, resolve=True)
+    agents = build_agents(
+        names, ckpt, seed, fitted, int(cfg.queue_length), fit_target_distance(run), uad_model
+    )
     routes = route_set(cfg)
     sim = ClosedLoopConfig.from_dict(OmegaConf.to_container(cfg.sim, resolve=True))
     out = Path(out_dir or cfg.paths.output_dir) / "closed_loop"
@@ -95,6 +98,7 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
         routes=cfg.routes,
         route_set=OmegaConf.to_container(cfg.route_sets[cfg.routes], resolve=True),
         sim=OmegaConf.to_container(cfg.sim, resolve=True),
+        uad_model=uad_model,
     )
     log("\n" + markdown)
     for name, s in summaries.items():

@@ -206,6 +206,43 @@ class DetectionHeadConfig:
             )
 
 
+@dataclass
+class GroundContactConfig:
+    """A label-free head on F_b for where objects stand on the ground (`uad.model.ground_contact`),
+    and the stop that reads it while driving. Off by default (not built)."""
+
+    enabled: bool = False
+    weight: float = 1.0  # weight of L_contact in L
+    pos_weight: float = 10.0  # BCE weight of a contact cell (about 1 % of the map)
+    ground_z: float | None = (
+        None  # m: the ground's height in the planning frame (minus the rig's LiDAR height)
+    )
+    # the stop, in evaluation and driving only (training imitates the plan as it is); null = no stop
+    stop_threshold: float | None = None  # contact probability that ends the plan
+    stop_half_width: float = 1.25  # m either side of the plan's path that count
+    stop_margin: float = 3.0  # m before the first contact the plan ends
+
+    def __post_init__(self):
+        if self.enabled and self.ground_z is None:
+            raise ValueError(
+                "model.ground_contact.enabled=true needs model.ground_contact.ground_z (metres, minus the "
+                "rig's LiDAR height: -2.5 for rig=stp3)"
+            )
+        if not self.weight >= 0 or not self.pos_weight > 0:
+            raise ValueError(
+                f"model.ground_contact.weight={self.weight} must be >= 0 and pos_weight={self.pos_weight} > 0"
+            )
+        if self.stop_threshold is not None and not 0 < self.stop_threshold < 1:
+            raise ValueError(
+                f"model.ground_contact.stop_threshold={self.stop_threshold} must be in (0, 1) or null"
+            )
+        if not self.stop_half_width >= 0 or not self.stop_margin >= 0:
+            raise ValueError(
+                f"model.ground_contact.stop_half_width={self.stop_half_width} and "
+                f"stop_margin={self.stop_margin} must be >= 0 metres"
+            )
+
+
 VIEW_COMMANDS = ("rederive", "keep")
 CONSISTENCY_GRADS = ("both", "rotated")  # what L_cons moves (AugmentConfig.consistency_grad)
 
@@ -293,6 +330,7 @@ class UADConfig:
     loss: LossConfig = field(default_factory=LossConfig)
     augment: AugmentConfig = field(default_factory=AugmentConfig)
     detection_head: DetectionHeadConfig = field(default_factory=DetectionHeadConfig)
+    ground_contact: GroundContactConfig = field(default_factory=GroundContactConfig)
 
     def __post_init__(self):
         if isinstance(self.bev_size, (list, tuple)):
@@ -395,4 +433,5 @@ _SUBCONFIGS = {
     "loss": LossConfig,
     "augment": AugmentConfig,
     "detection_head": DetectionHeadConfig,
+    "ground_contact": GroundContactConfig,
 }

@@ -10,6 +10,9 @@ model's output, so imi = 0 only drops the term.
 
 `model.detection_head.enabled` (Tab. 8, off by default: not built) adds a 3D detection head on F_b:
 forward returns its maps, and loss adds L_det from `gt_boxes_3d` (3D labels) on the original view.
+`model.ground_contact.enabled` (off by default: not built) adds the label-free ground-contact head on
+F_b (`uad.model.ground_contact`): loss adds L_contact from the ROIs on the original view, and with a
+`stop_threshold` evaluation and driving end each plan before the first contact on its path.
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ from uad.model.detection_head import DetectionHead
 from uad.model.direction_aware import rotate_ego_status, rotate_features, view_targets
 from uad.model.dreaming_decoder import DreamingDecoder
 from uad.model.ego_status_noise import perturb_ego_status
+from uad.model.ground_contact import GroundContactHead, stop_before_contact
 from uad.model.plan_prior import PlanPrior
 from uad.model.planner import Planner
 
@@ -64,6 +68,9 @@ class UAD(nn.Module):
         # built last, and only when on, so the other parameters initialise as without it
         self.detection = (
             DetectionHead(cfg.detection_head, c, self.grid) if cfg.detection_head.enabled else None
+        )
+        self.contact = (
+            GroundContactHead(cfg.ground_contact, c, self.grid) if cfg.ground_contact.enabled else None
         )
         if cfg.channels_last:
             self.backbone.to(memory_format=torch.channels_last)
@@ -184,6 +191,19 @@ class UAD(nn.Module):
         )
         if self.detection is not None:
             out.update(self.detection(bev))
+        if self.contact is not None:
+            out["contact_logit"] = self.contact(bev)  # (B, Hb, Wb)
+            stop = self.config.ground_contact
+            if not self.training and stop.stop_threshold is not None:
+                out["traj_unstopped"] = out["traj"]
+                out["traj"], out["contact_free"] = stop_before_contact(
+                    out["traj"],
+                    torch.sigmoid(out["contact_logit"]),
+                    self.grid,
+                    stop.stop_threshold,
+                    stop.stop_half_width,
+                    stop.stop_margin,
+                )
         if self.training:
             out["bev"] = bev
             if prior is not None:
@@ -259,6 +279,9 @@ class UAD(nn.Module):
         if self.detection is not None:
             terms["det"] = self._detection_loss(batch, outputs)
             total = total + cfg.detection_head.weight * terms["det"]
+        if self.contact is not None:  # label-free: the ROIs' bottom edges on flat ground
+            terms["contact"] = self.contact.loss(outputs["contact_logit"], batch["rois"], batch["lidar2img"])
+            total = total + cfg.ground_contact.weight * terms["contact"]
         return total, {k: v.detach() for k, v in terms.items()}
 
     def _prior_residual_weight(self, outputs: dict, targets: dict) -> torch.Tensor | None:

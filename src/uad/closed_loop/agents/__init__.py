@@ -85,10 +85,12 @@ def build_agents(
     fit=None,
     queue_length: int = 2,
     target_distance: float | None = None,
+    uad_model: dict | None = None,
 ):
     """Agents in the given order; `fit` (a dict of planning inputs, or a function returning one) is
-    only evaluated when a baseline is asked for; `target_distance` is the look-ahead of its target
-    points (default `fit_target_distance()`)."""
+        only evaluated when a baseline is asked for; `target_distance` is the look-ahead of its target
+        points (default `fit_target_distance()`); `uad_model` the inference settings of the uad agent's model
+    over its checkpoint's (`UADAgent`'s `model_overrides`)."""
     from uad.baselines import BASELINES, fit_baselines
 
     wanted = [n for n in names if n in BASELINES]
@@ -103,7 +105,7 @@ def build_agents(
         if name == "expert":
             agents.append(ExpertAgent())
         elif name == "uad":
-            agents.append(UADAgent(ckpt_path, queue_length))
+            agents.append(UADAgent(ckpt_path, queue_length, model_overrides=uad_model))
         else:
             distance = fit_target_distance() if target_distance is None else target_distance
             agents.append(BaselineAgent(fitted[name], distance))

@@ -15,7 +15,7 @@ import numpy as np
 import torch
 from omegaconf import OmegaConf
 
-from uad.checkpoint import load_checkpoint, resolve_ckpt_path, run_dir_of
+from uad.checkpoint import INFERENCE_KEYS, flatten, load_checkpoint, resolve_ckpt_path, run_dir_of
 from uad.closed_loop.agents.base import Agent
 from uad.data.batch import MODEL_INPUT_KEYS, model_inputs
 from uad.model.trunk_cache import TrunkCache
@@ -50,13 +50,37 @@ def training_data_value(ckpt_path: str, key: str, default):
     return training_run_value(ckpt_path, f"data.dataset.{key}", default)
 
 
+def with_inference_settings(model_cfg: dict, overrides: dict, ckpt_path: str) -> dict:
+    """The checkpoint's model config with `overrides` (nested, as closed_loop.yaml's `uad_model`) set;
+    only settings no weight depends on (`INFERENCE_KEYS`) may change, e.g. the ground-contact stop."""
+    flat = flatten(overrides)
+    refused = sorted(k for k in flat if k not in INFERENCE_KEYS)
+    if refused:
+        raise ValueError(
+            f"uad_model: {refused} would change the architecture of checkpoint {ckpt_path}; "
+            f"only inference settings can be set: {list(INFERENCE_KEYS)}"
+        )
+    out = {k: dict(v) if isinstance(v, dict) else v for k, v in model_cfg.items()}
+    for key, value in flat.items():
+        section, name = key.split(".")
+        out[section] = {**out.get(section, {}), name: value}
+    return out
+
+
 AGENT_TRUNK_CACHE = 64  # images: a few ticks of any rig's cameras
 
 
 class UADAgent(Agent):
     name, title, reads = "uad", "UAD (ours)", MODEL_INPUT_KEYS
 
-    def __init__(self, ckpt_path: str, queue_length: int = 2, title: str | None = None, device: str = "cpu"):
+    def __init__(
+        self,
+        ckpt_path: str,
+        queue_length: int = 2,
+        title: str | None = None,
+        device: str = "cpu",
+        model_overrides: dict | None = None,
+    ):
         from uad.model import UAD
 
         ckpt_path = resolve_ckpt_path(str(ckpt_path), "logs", "train", "**")  # a run dir -> its last.ckpt
@@ -68,6 +92,7 @@ class UADAgent(Agent):
                 f"checkpoint {ckpt_path} has no hyper_parameters.model (not a uad checkpoint?)"
             ) from err
         model_cfg = {**model_cfg, "backbone": {**model_cfg.get("backbone", {}), "trunk_cache": 0}}
+        model_cfg = with_inference_settings(model_cfg, model_overrides or {}, ckpt_path)
         self.model = UAD.from_dict(model_cfg).eval()
         state = {k[len("model.") :]: v for k, v in checkpoint["state_dict"].items() if k.startswith("model.")}
         if not state:

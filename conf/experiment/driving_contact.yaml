@@ -1,0 +1,20 @@
+# @package _global_
+# python train.py experiment=driving_contact     (driving_crossers + the label-free ground-contact head and its stop)
+# `experiment=driving_crossers` with a head on F_b that says where objects stand on the ground, trained
+# from the ROIs' bottom edges on flat ground (uad.labels.ground_contact: 2D boxes and calibration, no 3D
+# label), and a stop that ends each plan before the first contact on its path while evaluating and
+# driving (uad.model.ground_contact). The plan head is as before; the stop is the cameras' own say.
+# docs/closed_loop.md, "The cameras stop the car: a label-free ground-contact head".
+defaults:
+  - driving_crossers
+
+tags: [synthetic, cpu, driving, target_point, path_read, crossers, ground_contact]
+model:
+  ground_contact:
+    enabled: true
+    weight: 1.0
+    pos_weight: 10.0
+    ground_z: -2.5          # the ground under rig=stp3's LiDAR (conf/rig/stp3.yaml: lidar z 2.5 m)
+    stop_threshold: null    # chosen on the val routes: +uad_model.ground_contact.stop_threshold=<p> at drive time
+    stop_half_width: 1.25
+    stop_margin: 3.0
