@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import re
 
 import numpy as np
 import pytest
@@ -319,13 +320,15 @@ def test_aggregation_loop_runs_at_toy_size_through_its_command(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("experiment", ["driving", "driving_path", "driving_crossers"])
+@pytest.mark.parametrize("experiment", ["driving", "driving_path", "driving_crossers", "driving_contact"])
 def test_driving_experiment_trains_on_recovery_drives(tmp_path, experiment):
     """`python train.py experiment=driving` (and `driving_path`, which is `driving_target` and its
-    prior, and `driving_crossers`, which is `driving_path` with more route crossers) at toy size: the recovery drives are recorded, rendered into the train split beside the
-    clean samples, the frozen trunk's features are cached, and the run trains and evaluates. The
-    target-point run is evaluated beside its same-input baseline and its checkpoint drives closed loop
-    reading the route's target point."""
+    prior, `driving_crossers`, which is `driving_path` with more route crossers, and `driving_contact`,
+    which adds the ground-contact head) at toy size: the recovery drives are recorded, rendered into the
+    train split beside the clean samples, the frozen trunk's features are cached, and the run trains and
+    evaluates. The target-point run is evaluated beside its same-input baseline and its checkpoint drives
+    closed loop reading the route's target point; the contact run's head is scored by
+    `scripts/ground_contact_check.py` and its checkpoint drives with the stop on."""
     from train_helpers import TINY, run_script
 
     toy = [o for o in TINY if not o.startswith("model.backbone")] + [
@@ -361,6 +364,11 @@ def test_driving_experiment_trains_on_recovery_drives(tmp_path, experiment):
     if experiment == "driving_crossers":  # the recovery drive and the clean scenes hold the crossers
         assert load_round(round_file)["episodes"][0]["crossers"] == 3
         assert len(list((tmp_path / "cache" / "synthetic").rglob("town-train-*-c3-*.pt"))) >= 1
+    if experiment == "driving_contact":
+        check = run_script(
+            ["scripts/ground_contact_check.py", "--run", str(tmp_path / "run"), "--batches", "1"], REPO
+        )
+        return check_contact_run(tmp_path, check)
     if experiment != "driving_path":
         return
     metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
@@ -385,6 +393,30 @@ def test_driving_experiment_trains_on_recovery_drives(tmp_path, experiment):
     for agent in ("uad", "target_point_mlp"):
         (route,) = (out / "closed_loop" / agent).glob("*.json")
         assert json.loads(route.read_text())["ticks"], f"{agent} planned no tick"
+
+
+def check_contact_run(tmp_path, check) -> None:
+    """`check` (`python scripts/ground_contact_check.py --run <run>`) scored the head; then
+    `scripts/closed_loop.py` drives the checkpoint with `+uad_model.ground_contact.stop_threshold`,
+    recorded in its run record."""
+    from train_helpers import run_script
+
+    run = tmp_path / "run"
+    proc = check
+    log = proc.stdout + proc.stderr
+    assert proc.returncode == 0, log[-4000:]
+    assert re.search(r"per cell and group: AP [0-9.]+, AUROC [0-9.]+", log), log[-2000:]
+    assert re.search(r"\| 0\.5 \| \d+% \| \d+% \|", log), log[-2000:]  # a row per stop threshold
+    out = tmp_path / "cl_stop"
+    short = ["routes=smoke", "route_sets.smoke.count=1", "route_sets.smoke.length=60", "animate=false"]
+    command = ["scripts/closed_loop.py", f"ckpt_path={run}", "agent=[uad]", "sim.score.timeout_per_metre=0.1"]
+    command += [*short, "+uad_model.ground_contact.stop_threshold=0.5", f"hydra.run.dir={out}"]
+    proc = run_script(command, REPO)
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
+    record = json.loads((out / "closed_loop" / "record.json").read_text())
+    assert record["uad_model"] == {"ground_contact": {"stop_threshold": 0.5}}
+    (route,) = (out / "closed_loop" / "uad").glob("*.json")
+    assert json.loads(route.read_text())["ticks"], "the checkpoint planned no tick"
 
 
 @pytest.mark.slow

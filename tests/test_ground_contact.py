@@ -106,30 +106,46 @@ def contact_config(**ground_contact) -> dict:
     return toy_config(ground_contact={"enabled": True, "ground_z": -1.84, **ground_contact})
 
 
-def test_the_head_trains_on_the_rois_and_evaluation_stops_the_plan():
-    torch.manual_seed(0)
-    batch = example_batch(batch_size=2, image_hw=(64, 112), bev_size=20, half_range=51.2)
-    batch["rois"][0] = {
-        "boxes": torch.tensor([[40.0, 20.0, 60.0, 45.0]]),
+def roi(box, label: int) -> dict:
+    return {
+        "boxes": torch.tensor([box]),
         "cam": torch.zeros(1, dtype=torch.long),
         "score": torch.ones(1),
-        "label": torch.zeros(1, dtype=torch.long),
+        "label": torch.tensor([label]),
     }
-    model = UAD(contact_config()).train()
+
+
+def test_the_head_trains_on_the_rois_per_group_on_a_finer_grid():
+    torch.manual_seed(0)
+    batch = example_batch(batch_size=2, image_hw=(64, 112), bev_size=20, half_range=51.2)
+    batch["rois"][0] = roi([40.0, 20.0, 60.0, 45.0], label=1)  # a pedestrian in CAM_FRONT
+    model = UAD(contact_config(upsample=2)).train()
     out = model(batch)
-    assert out["contact_logit"].shape == (2, 20, 20)
+    assert out["contact_logit"].shape == (2, 3, 40, 40)  # (B, groups, 20 * 2, 20 * 2)
     target = model.contact.targets(batch["rois"], batch["lidar2img"])
-    assert target[0].sum() >= 1 and target[1].sum() == 0
+    assert target[0, 1].sum() >= 1 and target[0, [0, 2]].sum() == 0 and target[1].sum() == 0
     total, terms = model.loss(batch, out)
     assert terms["contact"] > 0
     total.backward()
     assert model.contact.net[0].weight.grad.abs().sum() > 0
-    model.config.ground_contact.stop_threshold = 0.001  # every cell is over it: every plan stops at once
-    model.eval()
-    with torch.no_grad():
+
+
+def test_evaluation_stops_the_plan_for_the_groups_it_heeds_only():
+    batch = example_batch(batch_size=2, image_hw=(64, 112), bev_size=20, half_range=51.2)
+    model = UAD(contact_config(stop_threshold=0.5)).eval()
+    head = model.contact.net[-1]
+    with torch.no_grad():  # every cell certain of a barrier, of nothing else
+        head.weight.zero_()
+        head.bias.fill_(-20.0)
+        head.bias.view(3, -1)[2] = 20.0
+        out = model(batch)
+        assert torch.equal(out["traj"], out["traj_unstopped"])  # barriers are not heeded
+        head.bias.view(3, -1)[1] = 20.0  # and now a pedestrian in every cell: the car stands
         out = model(batch)
     assert torch.allclose(out["traj"], torch.zeros_like(out["traj"]))
     assert out["traj_unstopped"].abs().sum() > 0
+    model.train()
+    assert "traj_unstopped" not in model(batch)  # training imitates the plan as the head makes it
 
 
 @pytest.mark.parametrize(
@@ -139,6 +155,11 @@ def test_the_head_trains_on_the_rois_and_evaluation_stops_the_plan():
         ({"stop_threshold": 1.5}, r"model.ground_contact.stop_threshold=1.5 must be in \(0, 1\)"),
         ({"pos_weight": 0.0}, "pos_weight=0.0 > 0"),
         ({"stop_margin": -1.0}, "stop_margin=-1.0 must be >= 0"),
+        (
+            {"stop_groups": ["cyclist"]},
+            r"stop_groups=\['cyclist'\]: choose from \['vehicle', 'pedestrian', 'barrier'\]",
+        ),
+        ({"upsample": 0}, "upsample=0 must be >= 1"),
     ],
 )
 def test_bad_settings_name_the_key(settings, message):

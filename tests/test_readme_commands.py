@@ -35,6 +35,8 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `python train.py experiment=driving_target` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
 | `python train.py experiment=driving_path` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives, tests/test_train.py::test_driving_path_experiment_is_the_recipe_its_records_ran |
 | `python train.py experiment=driving_crossers` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
+| `python train.py experiment=driving_contact` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
+| `python scripts/ground_contact_check.py [--run <run dir>]` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
 | `python scripts/aggregate.py [recipe=driving] [init_ckpt=<run dir>]` | tests/test_driven_data.py::test_aggregation_loop_runs_at_toy_size_through_its_command |
 | `python scripts/data_stats.py --split train --recovery 48` | tests/test_driven_data.py::test_data_stats_shows_how_far_recovery_samples_lie_from_the_lane |
 | `python scripts/records_table.py docs/results/records/<table>.yaml` | tests/test_records_table.py::test_there_are_manifests_and_the_command_prints_them |

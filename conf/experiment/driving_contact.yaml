@@ -15,6 +15,8 @@ model:
     weight: 1.0
     pos_weight: 10.0
     ground_z: -2.5          # the ground under rig=stp3's LiDAR (conf/rig/stp3.yaml: lidar z 2.5 m)
+    upsample: 4             # a 0.5 m contact map over the 2 m cells of F_b
     stop_threshold: null    # chosen on the val routes: +uad_model.ground_contact.stop_threshold=<p> at drive time
-    stop_half_width: 1.25
+    stop_half_width: 1.0
     stop_margin: 3.0
+    stop_groups: [vehicle, pedestrian]  # barriers line the road works the expert drives past

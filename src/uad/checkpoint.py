@@ -60,6 +60,7 @@ INFERENCE_KEYS = (
     "ground_contact.stop_threshold",
     "ground_contact.stop_half_width",
     "ground_contact.stop_margin",
+    "ground_contact.stop_groups",
 )
 NON_ARCHITECTURE_KEYS = (
     "backbone.checkpoint",

@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 
+from uad.classes import GROUPS
 from uad.geometry import num_sectors, rotation_quarter_turns
 
 PRETRAINED_CHOICES = ("none", "imagenet", "coco", "nuimages")
@@ -213,13 +214,13 @@ class GroundContactConfig:
 
     enabled: bool = False
     weight: float = 1.0  # weight of L_contact in L
-    pos_weight: float = 10.0  # BCE weight of a contact cell (about 1 % of the map)
-    ground_z: float | None = (
-        None  # m: the ground's height in the planning frame (minus the rig's LiDAR height)
-    )
+    pos_weight: float = 10.0  # BCE weight of a contact cell (they are rare)
+    ground_z: float | None = None  # m: the ground in the planning frame (minus the rig's LiDAR height)
+    upsample: int = 4  # the contact map is this many times finer than F_b (a 2 m BEV cell holds a lane)
     # the stop, in evaluation and driving only (training imitates the plan as it is); null = no stop
     stop_threshold: float | None = None  # contact probability that ends the plan
-    stop_half_width: float = 1.25  # m either side of the plan's path that count
+    stop_half_width: float = 1.0  # m either side of the plan's path that count (the car's half width)
+    stop_groups: list[str] = field(default_factory=lambda: ["vehicle", "pedestrian"])  # the groups it heeds
     stop_margin: float = 3.0  # m before the first contact the plan ends
 
     def __post_init__(self):
@@ -235,6 +236,13 @@ class GroundContactConfig:
         if self.stop_threshold is not None and not 0 < self.stop_threshold < 1:
             raise ValueError(
                 f"model.ground_contact.stop_threshold={self.stop_threshold} must be in (0, 1) or null"
+            )
+        if self.upsample < 1:
+            raise ValueError(f"model.ground_contact.upsample={self.upsample} must be >= 1")
+        unknown = [g for g in self.stop_groups if g not in GROUPS]
+        if unknown or not self.stop_groups:
+            raise ValueError(
+                f"model.ground_contact.stop_groups={self.stop_groups}: choose from {list(GROUPS)}"
             )
         if not self.stop_half_width >= 0 or not self.stop_margin >= 0:
             raise ValueError(

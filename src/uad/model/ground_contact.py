@@ -15,41 +15,65 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
+from uad.classes import GROUPS
 from uad.geometry import BevGrid, point_to_cell
 from uad.labels.ground_contact import ground_contact_mask
 from uad.model.config import GroundContactConfig
 
-PRIOR_PROBABILITY = 0.01  # about the share of BEV cells a contact label lights in the town
+PRIOR_PROBABILITY = 0.01  # a contact cell's prior (the label lights well under 1 % of the fine cells)
 
 
 class GroundContactHead(nn.Module):
+    """Contact logits per ROI group (`uad.classes.GROUPS`) on a grid `upsample` times finer than F_b:
+    a 2 m cell holds a lane, and the stop must tell a car parked at the kerb from one in the lane."""
+
     def __init__(self, cfg: GroundContactConfig, channels: int, grid: BevGrid):
         super().__init__()
-        self.cfg, self.grid = cfg, grid
+        self.cfg, self.upsample = cfg, cfg.upsample
+        self.grid = BevGrid(grid.size * cfg.upsample, grid.half_range)  # the contact map's grid
+        outputs = len(GROUPS) * cfg.upsample**2
         self.net = nn.Sequential(
-            nn.Conv2d(channels, channels, 3, padding=1), nn.ReLU(inplace=True), nn.Conv2d(channels, 1, 1)
+            nn.Conv2d(channels, channels, 3, padding=1),
+            nn.ReLU(inplace=True),
+            nn.Conv2d(channels, outputs, 1),
         )
         nn.init.constant_(self.net[-1].bias, float(torch.logit(torch.tensor(PRIOR_PROBABILITY))))
 
     def forward(self, bev: torch.Tensor) -> torch.Tensor:
-        """F_b [B, C, Hb, Wb] -> contact logits [B, Hb, Wb]."""
-        return self.net(bev)[:, 0]
+        """F_b [B, C, Hb, Wb] -> contact logits [B, G, Hb*u, Wb*u] (u = `upsample`)."""
+        return F.pixel_shuffle(self.net(bev), self.upsample)
 
     def targets(self, rois: list[dict], lidar2img: torch.Tensor) -> torch.Tensor:
-        """float [B, Hb, Wb] contact labels from each sample's ROIs and its current frame's lidar2img
-        [B, Q, N, 4, 4]."""
+        """float [B, G, Hb*u, Wb*u] contact labels from each sample's ROIs (their `label` is the group)
+        and its current frame's lidar2img [B, Q, N, 4, 4]."""
+        z = self.cfg.ground_z
         return torch.stack(
             [
-                ground_contact_mask(r["boxes"], r["cam"], l2i[-1], self.grid, self.cfg.ground_z).float()
+                torch.stack(
+                    [
+                        ground_contact_mask(
+                            r["boxes"][r["label"] == g], r["cam"][r["label"] == g], l2i[-1], self.grid, z
+                        )
+                        for g in range(len(GROUPS))
+                    ]
+                ).float()
                 for r, l2i in zip(rois, lidar2img)
             ]
         )
 
     def loss(self, logits: torch.Tensor, rois: list[dict], lidar2img: torch.Tensor) -> torch.Tensor:
-        """BCE over every cell, contact cells weighted `pos_weight` (they are about 1 % of the map)."""
+        """BCE over every cell and group, contact cells weighted `pos_weight` (they are rare)."""
         target = self.targets(rois, lidar2img.to(logits.device)).to(logits.dtype)
         weight = torch.as_tensor(self.cfg.pos_weight, dtype=logits.dtype, device=logits.device)
         return F.binary_cross_entropy_with_logits(logits, target, pos_weight=weight)
+
+    def stop_map(self, logits: torch.Tensor) -> torch.Tensor:
+        """[B, Hb*u, Wb*u]: the contact probability of the groups the stop heeds (`stop_groups`)."""
+        index = [GROUPS.index(g) for g in self.cfg.stop_groups]
+        return torch.sigmoid(logits[:, index]).amax(1)
+
+
+CORRIDOR_POINTS = 5  # read across the corridor at each step of the path, its two edges included
 
 
 def stop_before_contact(
@@ -74,10 +98,10 @@ def stop_before_contact(
     total = float(arc[:, -1].max())
     s = torch.arange(0.0, total + step, step, dtype=traj.dtype, device=traj.device)  # (S,)
     points, normal = _along(path, arc, s)  # (B, S, 2) each
-    offsets = torch.tensor([-half_width, 0.0, half_width], dtype=traj.dtype, device=traj.device)
-    corridor = points[:, :, None] + offsets[None, None, :, None] * normal[:, :, None]  # (B, S, 3, 2)
-    prob = cell_values(contact, corridor.flatten(1, 2), grid)  # (B, S*3)
-    hit = (prob.view(b, len(s), 3).amax(-1) > threshold) & (s[None] <= arc[:, -1:])  # (B, S)
+    offsets = torch.linspace(-half_width, half_width, CORRIDOR_POINTS, dtype=traj.dtype, device=traj.device)
+    corridor = points[:, :, None] + offsets[None, None, :, None] * normal[:, :, None]  # (B, S, L, 2)
+    prob = cell_values(contact, corridor.flatten(1, 2), grid)  # (B, S*L)
+    hit = (prob.view(b, len(s), CORRIDOR_POINTS).amax(-1) > threshold) & (s[None] <= arc[:, -1:])  # (B, S)
     first = torch.where(hit.any(1), s[hit.float().argmax(1)], torch.full_like(arc[:, 0], float("inf")))
     stop_at = (first - margin).clamp(min=0.0)  # (B,) arc length the plan may reach
     keep = torch.minimum(arc[:, 1:], stop_at[:, None])  # (B, T) each waypoint's arc length after the cut

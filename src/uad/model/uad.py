@@ -192,14 +192,14 @@ class UAD(nn.Module):
         if self.detection is not None:
             out.update(self.detection(bev))
         if self.contact is not None:
-            out["contact_logit"] = self.contact(bev)  # (B, Hb, Wb)
+            out["contact_logit"] = self.contact(bev)  # (B, G, Hb*u, Wb*u)
             stop = self.config.ground_contact
             if not self.training and stop.stop_threshold is not None:
                 out["traj_unstopped"] = out["traj"]
                 out["traj"], out["contact_free"] = stop_before_contact(
                     out["traj"],
-                    torch.sigmoid(out["contact_logit"]),
-                    self.grid,
+                    self.contact.stop_map(out["contact_logit"]),
+                    self.contact.grid,
                     stop.stop_threshold,
                     stop.stop_half_width,
                     stop.stop_margin,
