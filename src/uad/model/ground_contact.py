@@ -3,9 +3,10 @@
 The angular pretext asks F_b which direction holds an object, never how far. `GroundContactHead`
 asks F_b where the objects' near edges touch the ground, the label of `uad.labels.ground_contact`
 (2D ROIs + calibration + flat ground, no 3D annotation). `stop_before_contact` is what driving does
-with it: walk the plan from the ego, read the contact probability of the cells in a corridor of the car's width
-around it, and end the plan `margin` metres before the first point over `threshold`. The plan head
-is left as it is; the stop reads the cameras directly, as a safety controller reads an object map.
+with it: walk the plan from the ego, read the contact probability of the cells in a corridor of the
+car's width around it, and end the plan `margin` metres before the first point over `threshold`. The
+plan head is left as it is; the stop reads the cameras directly, as a safety controller reads an
+object map.
 Both are off unless `model.ground_contact.enabled` (and `stop_threshold` for the stop).
 """
 

@@ -88,9 +88,9 @@ def build_agents(
     uad_model: dict | None = None,
 ):
     """Agents in the given order; `fit` (a dict of planning inputs, or a function returning one) is
-        only evaluated when a baseline is asked for; `target_distance` is the look-ahead of its target
-        points (default `fit_target_distance()`); `uad_model` the inference settings of the uad agent's model
-    over its checkpoint's (`UADAgent`'s `model_overrides`)."""
+    only evaluated when a baseline is asked for; `target_distance` is the look-ahead of its target
+    points (default `fit_target_distance()`); `uad_model` holds the inference settings of the uad
+    agent's model over its checkpoint's (`UADAgent`'s `model_overrides`)."""
     from uad.baselines import BASELINES, fit_baselines
 
     wanted = [n for n in names if n in BASELINES]
