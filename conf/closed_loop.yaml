@@ -21,6 +21,10 @@ queue_length: 2           # frames per batch for a checkpoint whose run dir has 
 # inference settings of the uad agent's model over its checkpoint's (uad.checkpoint.INFERENCE_KEYS),
 # e.g. +uad_model.ground_contact.stop_threshold=0.5 (the ground-contact stop, docs/closed_loop.md)
 uad_model: {}
+# the stop's creep (uad.closed_loop.stop_release.StopRelease): after standing hold_ticks planning ticks
+# held by the stop, drive the plan without it for creep_ticks; null = the stop holds for as long as its
+# contact lies on the path. e.g. 'uad_stop_release={hold_ticks: 20, creep_ticks: 4}'
+uad_stop_release: null
 animate: true             # one GIF per agent and route
 workers: 1                # routes driven in parallel worker processes (the same results as 1)
 animation:

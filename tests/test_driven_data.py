@@ -397,8 +397,8 @@ def test_driving_experiment_trains_on_recovery_drives(tmp_path, experiment):
 
 def check_contact_run(tmp_path, check) -> None:
     """`check` (`python scripts/ground_contact_check.py --run <run>`) scored the head; then
-    `scripts/closed_loop.py` drives the checkpoint with `+uad_model.ground_contact.stop_threshold`,
-    recorded in its run record."""
+    `scripts/closed_loop.py` drives the checkpoint with `+uad_model.ground_contact.stop_threshold` and
+    the stop's release, both recorded in its run record."""
     from train_helpers import run_script
 
     run = tmp_path / "run"
@@ -411,10 +411,12 @@ def check_contact_run(tmp_path, check) -> None:
     short = ["routes=smoke", "route_sets.smoke.count=1", "route_sets.smoke.length=60", "animate=false"]
     command = ["scripts/closed_loop.py", f"ckpt_path={run}", "agent=[uad]", "sim.score.timeout_per_metre=0.1"]
     command += [*short, "+uad_model.ground_contact.stop_threshold=0.5", f"hydra.run.dir={out}"]
+    command += ["uad_stop_release={hold_ticks:2,creep_ticks:1}"]
     proc = run_script(command, REPO)
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
     record = json.loads((out / "closed_loop" / "record.json").read_text())
     assert record["uad_model"] == {"ground_contact": {"stop_threshold": 0.5}}
+    assert record["uad_stop_release"] == {"hold_ticks": 2, "creep_ticks": 1}
     (route,) = (out / "closed_loop" / "uad").glob("*.json")
     assert json.loads(route.read_text())["ticks"], "the checkpoint planned no tick"
 

@@ -4,6 +4,7 @@ checkpoint that lacks the head, and the closed-loop agent's inference settings."
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import torch
 
@@ -197,3 +198,24 @@ def test_a_fine_tune_adds_the_head_to_a_checkpoint_without_it(tmp_path):
     with pytest.raises(ValueError, match=r"its model config differs:\n  model.channels"):
         other = {**contact_config(), "channels": 16}
         init_weights(UADLitModule(other), str(path), other)
+
+
+def test_the_release_drives_the_unstopped_plan_after_holding_a_standing_car():
+    from uad.closed_loop.stop_release import StopRelease
+
+    release = StopRelease(hold_ticks=3, creep_ticks=2)
+    cut, free = np.zeros((6, 2)), np.ones((6, 2))
+    chosen = [release.choose(cut, free, speed=0.0) for _ in range(7)]
+    # held 3 ticks (the third gives way), creeps 2, then the stop holds again
+    assert [c is free for c in chosen] == [False, False, True, True, False, False, True]
+    release.reset()
+    moving = [release.choose(cut, free, speed=2.0) for _ in range(5)]  # a car still moving is not stuck
+    assert not any(c is free for c in moving)
+    assert release.choose(free, free, speed=0.0) is free  # nothing cut: nothing to hold
+
+
+def test_a_bad_release_names_its_fields():
+    from uad.closed_loop.stop_release import StopRelease
+
+    with pytest.raises(ValueError, match="uad_stop_release: hold_ticks=0 and creep_ticks=4 must be >= 1"):
+        StopRelease(hold_ticks=0)

@@ -65,8 +65,10 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
         return fit_inputs(fit.split, fit.get("num_scenes"), run)
 
     uad_model = OmegaConf.to_container(cfg.get("uad_model") or {}, resolve=True)
+    release = cfg.get("uad_stop_release")
+    release = OmegaConf.to_container(release, resolve=True) if release is not None else None
     agents = build_agents(
-        names, ckpt, seed, fitted, int(cfg.queue_length), fit_target_distance(run), uad_model
+        names, ckpt, seed, fitted, int(cfg.queue_length), fit_target_distance(run), uad_model, release
     )
     routes = route_set(cfg)
     sim = ClosedLoopConfig.from_dict(OmegaConf.to_container(cfg.sim, resolve=True))
@@ -99,6 +101,7 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
         route_set=OmegaConf.to_container(cfg.route_sets[cfg.routes], resolve=True),
         sim=OmegaConf.to_container(cfg.sim, resolve=True),
         uad_model=uad_model,
+        uad_stop_release=release,
     )
     log("\n" + markdown)
     for name, s in summaries.items():

@@ -16,6 +16,7 @@ from uad.closed_loop.agents.base import Agent
 from uad.closed_loop.agents.baseline import BaselineAgent
 from uad.closed_loop.agents.expert import ExpertAgent
 from uad.closed_loop.agents.uad import UADAgent
+from uad.closed_loop.stop_release import StopRelease
 
 
 def agent_names(value, has_checkpoint: bool) -> list[str]:
@@ -86,11 +87,13 @@ def build_agents(
     queue_length: int = 2,
     target_distance: float | None = None,
     uad_model: dict | None = None,
+    stop_release: dict | None = None,
 ):
     """Agents in the given order; `fit` (a dict of planning inputs, or a function returning one) is
     only evaluated when a baseline is asked for; `target_distance` is the look-ahead of its target
     points (default `fit_target_distance()`); `uad_model` holds the inference settings of the uad
-    agent's model over its checkpoint's (`UADAgent`'s `model_overrides`)."""
+    agent's model over its checkpoint's (`UADAgent`'s `model_overrides`), `stop_release` the fields of
+    its `StopRelease` (None: the ground-contact stop holds as long as its contact lies on the path)."""
     from uad.baselines import BASELINES, fit_baselines
 
     wanted = [n for n in names if n in BASELINES]
@@ -105,7 +108,8 @@ def build_agents(
         if name == "expert":
             agents.append(ExpertAgent())
         elif name == "uad":
-            agents.append(UADAgent(ckpt_path, queue_length, model_overrides=uad_model))
+            release = StopRelease(**stop_release) if stop_release else None
+            agents.append(UADAgent(ckpt_path, queue_length, model_overrides=uad_model, stop_release=release))
         else:
             distance = fit_target_distance() if target_distance is None else target_distance
             agents.append(BaselineAgent(fitted[name], distance))

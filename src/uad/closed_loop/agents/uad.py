@@ -17,7 +17,8 @@ from omegaconf import OmegaConf
 
 from uad.checkpoint import INFERENCE_KEYS, flatten, load_checkpoint, resolve_ckpt_path, run_dir_of
 from uad.closed_loop.agents.base import Agent
-from uad.data.batch import MODEL_INPUT_KEYS, model_inputs
+from uad.closed_loop.stop_release import StopRelease
+from uad.data.batch import EGO_STATUS_FIELDS, MODEL_INPUT_KEYS, model_inputs
 from uad.model.trunk_cache import TrunkCache
 
 
@@ -80,6 +81,7 @@ class UADAgent(Agent):
         title: str | None = None,
         device: str = "cpu",
         model_overrides: dict | None = None,
+        stop_release: StopRelease | None = None,
     ):
         from uad.model import UAD
 
@@ -122,8 +124,17 @@ class UADAgent(Agent):
             self.target_distance = float(distance)
         self.ckpt_path = str(Path(ckpt_path))
         self.title = title or self.title
+        self.stop_release = stop_release  # the ground-contact stop gives way after holding the car long
+
+    def reset(self, world=None) -> None:
+        if self.stop_release is not None:
+            self.stop_release.reset()
 
     def plan(self, batch: dict) -> np.ndarray:
         with torch.no_grad():
             out = self.model({k: v.to(self.device) for k, v in model_inputs(batch).items()})
-        return out["traj"][0].cpu().double().numpy()
+        plan = out["traj"][0].cpu().double().numpy()
+        if self.stop_release is None or "traj_unstopped" not in out:
+            return plan
+        speed = float(batch["ego_status"][0, EGO_STATUS_FIELDS.index("speed")])
+        return self.stop_release.choose(plan, out["traj_unstopped"][0].cpu().double().numpy(), speed)
