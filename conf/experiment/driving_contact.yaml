@@ -1,11 +1,12 @@
 # @package _global_
-# python train.py experiment=driving_contact     (driving_crossers + the label-free ground-contact head and its stop)
+# python train.py experiment=driving_contact     (the driving recipe selected on the val routes: driving_crossers + a label-free ground-contact head and its stop)
 # `experiment=driving_crossers` with a head on F_b that says where objects stand on the ground, trained
 # from the ROIs' bottom edges on flat ground (uad.labels.ground_contact: 2D boxes and calibration, no 3D
 # label), and a stop that ends each plan before the first contact on its path while evaluating and
 # driving (uad.model.ground_contact). The plan head is as before; the stop is the cameras' own say.
 # docs/closed_loop.md, "The cameras stop the car: a label-free ground-contact head". Its records are the
-# driving_crossers checkpoints fine-tuned 800 steps with this config (init_from), not fits from scratch.
+# driving_crossers checkpoints fine-tuned 800 steps with this config (init_from), not fits from scratch, driven
+# with the stop's release the val routes chose: scripts/closed_loop.py ... 'uad_stop_release={hold_ticks:20,creep_ticks:4}'.
 defaults:
   - driving_crossers
 

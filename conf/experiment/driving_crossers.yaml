@@ -1,5 +1,5 @@
 # @package _global_
-# python train.py experiment=driving_crossers     (the driving recipe selected on the val routes, 2026-12-25)
+# python train.py experiment=driving_crossers     (the driving recipe selected on the val routes until driving_contact, 2026-12-25)
 # driving_path on train scenes with more pedestrians crossing (docs/closed_loop.md, "More pedestrians crossing
 # in the training data"): val DS 57.4 against 55.0 at seeds 1-3, all of it its prior's (the plan head is dead).
 # `experiment=driving_path` with three more pedestrians crossing the ego's route in every train scene and

@@ -64,9 +64,10 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
         log(f"fitting the non-visual baselines on {where} ...")
         return fit_inputs(fit.split, fit.get("num_scenes"), run)
 
-    uad_model = OmegaConf.to_container(cfg.get("uad_model") or {}, resolve=True)
-    release = cfg.get("uad_stop_release")
-    release = OmegaConf.to_container(release, resolve=True) if release is not None else None
+    uad_model, release = (
+        OmegaConf.to_container(v, resolve=True) if OmegaConf.is_config(v) else v
+        for v in (cfg.get("uad_model", {}), cfg.get("uad_stop_release"))
+    )
     agents = build_agents(
         names, ckpt, seed, fitted, int(cfg.queue_length), fit_target_distance(run), uad_model, release
     )
