@@ -52,19 +52,27 @@ def ground_contact_mask(
     grid: BevGrid,
     ground_z: float,
     samples: int = 5,
+    label: torch.Tensor | None = None,
+    groups: int = 1,
 ) -> torch.Tensor:
     """uint8 [H, W]: 1 where a ROI's bottom edge meets the ground (`ground_points`), for ROIs `boxes`
-    [M, 4] of cameras `cam` [M] and the current frame's lidar2img [Ncam, 4, 4]."""
+    [M, 4] of cameras `cam` [M] and the current frame's lidar2img [Ncam, 4, 4]. With `label` [M] (each
+    ROI's group) one map per group instead, [groups, H, W], from one back-projection of all ROIs."""
     if lidar2img.ndim != 3 or lidar2img.shape[-2:] != (4, 4):
         raise ValueError(f"lidar2img must be [Ncam, 4, 4], got {tuple(lidar2img.shape)}")
-    mask = torch.zeros(grid.size, grid.size, dtype=torch.uint8, device=lidar2img.device)
-    if boxes.numel() == 0:
-        return mask
-    if int(cam.max()) >= lidar2img.shape[0] or int(cam.min()) < 0:
-        raise ValueError(f"ROI camera ids must be in [0, {lidar2img.shape[0]}), got {cam.unique().tolist()}")
-    xy, valid = ground_points(
-        boxes.to(lidar2img.device), cam.to(lidar2img.device), lidar2img, ground_z, samples
-    )
-    row, col, inside = point_to_cell(xy[valid], grid)
-    mask[row[inside], col[inside]] = 1
-    return mask
+    mask = torch.zeros(groups, grid.size, grid.size, dtype=torch.uint8, device=lidar2img.device)
+    if boxes.numel():
+        if int(cam.max()) >= lidar2img.shape[0] or int(cam.min()) < 0:
+            raise ValueError(
+                f"ROI camera ids must be in [0, {lidar2img.shape[0]}), got {cam.unique().tolist()}"
+            )
+        device = lidar2img.device
+        xy, valid = ground_points(boxes.to(device), cam.to(device), lidar2img, ground_z, samples)
+        group = (
+            torch.zeros_like(valid, dtype=torch.long)
+            if label is None
+            else label.to(device)[:, None].expand_as(valid)
+        )
+        row, col, inside = point_to_cell(xy[valid], grid)
+        mask[group[valid][inside], row[inside], col[inside]] = 1
+    return mask if label is not None else mask[0]

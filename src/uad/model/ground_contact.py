@@ -47,20 +47,15 @@ class GroundContactHead(nn.Module):
     def targets(self, rois: list[dict], lidar2img: torch.Tensor) -> torch.Tensor:
         """float [B, G, Hb*u, Wb*u] contact labels from each sample's ROIs (their `label` is the group)
         and its current frame's lidar2img [B, Q, N, 4, 4]."""
-        z = self.cfg.ground_z
+        z, groups = self.cfg.ground_z, len(GROUPS)
         return torch.stack(
             [
-                torch.stack(
-                    [
-                        ground_contact_mask(
-                            r["boxes"][r["label"] == g], r["cam"][r["label"] == g], l2i[-1], self.grid, z
-                        )
-                        for g in range(len(GROUPS))
-                    ]
-                ).float()
+                ground_contact_mask(
+                    r["boxes"], r["cam"], l2i[-1], self.grid, z, label=r["label"], groups=groups
+                )
                 for r, l2i in zip(rois, lidar2img)
             ]
-        )
+        ).float()
 
     def loss(self, logits: torch.Tensor, rois: list[dict], lidar2img: torch.Tensor) -> torch.Tensor:
         """BCE over every cell and group, contact cells weighted `pos_weight` (they are rare)."""
