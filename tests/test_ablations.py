@@ -332,3 +332,77 @@ def test_seed_sweep_collects_into_mean_std_and_the_next_table_reuses_it(tmp_path
     cell = MeanStd(drm)
     assert f"| {l2:.2f} ± {l2.std:.2f} |" in row and f"| {cell:.2e} ± {cell.std:.1e} |" in row
     assert md.count("ok, reused from") == 2
+
+
+def _drive(root: Path, num: int, row: str, seed: int, routes: list[tuple[str, float, int, list]]) -> None:
+    """A driven job: metrics.json and one route JSON per (name, ds, collisions, passages)."""
+    job = root / str(num)
+    (job / ".hydra").mkdir(parents=True)
+    (job / ".hydra" / "overrides.yaml").write_text(yaml.safe_dump([f"+rows/losses={row}", f"seed={seed}"]))
+    (job / "metrics.json").write_text(json.dumps(_report(_metrics(1.0 + num, 0.5), _metrics(2.0, 1.0))))
+    folder = job / "cl_val" / "closed_loop" / "uad"
+    folder.mkdir(parents=True)
+    (folder.parent / "summary.json").write_text("{}")
+    for name, ds, collisions, passages in routes:
+        route = {"route": name, "ds": ds, "rc": 100.0, "penalty": ds / 100, "outside_share": 0.0}
+        route["length_m"] = 250.0
+        route["infractions"] = [{"kind": "collision_vehicle"}] * collisions + [{"kind": "red_light"}]
+        route["junctions"] = [{"command": c, "outcome": o} for c, o in passages]
+        (folder / f"{name}.json").write_text(json.dumps(route))
+
+
+def test_closed_loop_collection_pairs_routes_and_passages(tmp_path):
+    """Routes pair by name, passages by (route, index) among those both rows reached; collisions per
+    route km count collision infractions only; an L2 claim reads as DS with the sign turned."""
+    from uad.ablations.driven import closed_loop_claim, find_drives, seed_values
+    from uad.ablations.driven_layout import render_closed_loop
+    from uad.ablations.jobs import find_jobs
+
+    sweep = tmp_path / "multirun"
+    turns = [("left", "in_lane"), ("left", "collided"), ("right", "not_reached")]
+    for seed in (1, 2):
+        _drive(sweep, 2 * seed, "all", seed, [("r0", 60.0, 0, turns), ("r1", 40.0, 1, [])])
+        _drive(
+            sweep,
+            2 * seed + 1,
+            "imi",
+            seed,
+            [("r0", 50.0, 2, [("left", "in_lane")] * 2), ("r1", 20.0, 1, [])],
+        )
+    table, jobs = find_jobs(sweep)
+    drives = find_drives(jobs, "cl_val")
+    assert set(drives) == {"all", "imi"} and find_drives(jobs, "cl_other") == {}
+    keys, col = seed_values(drives["imi"], "col_km")[1]
+    assert list(keys) == ["r0", "r1"] and list(col) == [8.0, 4.0]  # 2 and 1 collisions over 0.25 km
+    keys, left = seed_values(drives["all"], "turn_left")[2]
+    assert list(keys) == ["r0#0", "r0#1"] and list(left) == [1.0, 0.0]
+    assert len(seed_values(drives["all"], "turn_right")[1][0]) == 0  # not reached: not a passage
+    assert closed_loop_claim(table.claims[0]) == ("ds", 1)
+    assert closed_loop_claim(table.claims[1]) == ("col_km", -1)
+    scenes = table_of("scenes").claims[0]
+    assert closed_loop_claim(scenes) == ("turn_left", 1)
+    rows, md, tex = render_closed_loop(table, jobs, drives, n_boot=200)
+    row6 = next(ln for ln in rows.splitlines() if ln.startswith("| 6 |"))
+    assert "| 2 | 50.00 ± 0.00 |" in row6 and "50 % of 4" in row6, row6  # DS per seed (60 + 40) / 2
+    paired = next(ln for ln in md.splitlines() if ln.startswith("| 1 (imi) | 2 |"))
+    # per route -10 and -20 DS, +8 and 0 collisions per km; left passages: +0 and +1 driven in lane
+    assert "| -15.00 [-20.00, -10.00] | +4.00 [+0.00, +8.00] | - | +0.50 [+0.00, +1.00] | - |" in paired, (
+        paired
+    )
+    assert "All five terms (UAD) lower Avg L2" in md and "**reproduced**" in md
+    assert r"\begin{tabular}" in tex
+
+
+def test_closed_loop_collection_errors_name_the_tag_and_the_override(tmp_path):
+    sweep = tmp_path / "multirun"
+    _drive(sweep, 0, "all", 1, [("r0", 60.0, 0, [])])
+    with pytest.raises(SystemExit, match="driven under 'cl_long'.*drive_ablation.py"):
+        _make_tables().main([str(sweep), "--closed-loop", "cl_long"])
+    spec = importlib.util.spec_from_file_location("drive_ablation", REPO / "scripts" / "drive_ablation.py")
+    drive = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(drive)
+    with pytest.raises(SystemExit, match="override 'ckpt_path=x' is set per job"):
+        drive.main([str(sweep), "--tag", "cl_val", "ckpt_path=x"])
+    with pytest.raises(SystemExit, match="--tag 'a/b' must be a plain folder name"):
+        drive.main([str(sweep), "--tag", "a/b"])
+    assert drive.main([str(sweep), "--tag", "cl_val"]) == 0  # driven already: nothing to run

@@ -17,6 +17,8 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `python train.py experiment=uad_base trainer=ddp trainer.devices=8 data.dataset.root=/data/nuscenes` | test_train_uad_base_ddp_on_the_nuscenes_fixture |
 | `python train.py -m ablation=losses [experiment=synthetic]` | tests/test_ablations.py::test_tiny_losses_sweep_end_to_end |
 | `python scripts/make_tables.py <multirun dir>` | test_make_tables_collects_a_multirun |
+| `python scripts/drive_ablation.py <multirun dir> --tag <tag> [routes=…]` | test_drive_ablation_drives_each_job_and_make_tables_collects_the_drives |
+| `python scripts/make_tables.py <multirun dir> --closed-loop <tag>` | test_drive_ablation_drives_each_job_and_make_tables_collects_the_drives |
 | `python eval.py ckpt_path=<ckpt or run dir or last> [data=…]` | test_eval_last_checkpoint_reproduces_the_train_time_metrics, test_train_on_town_raw_logs_with_cached_grounding_dino_rois |
 | `python scripts/pseudo_labels.py data=nuscenes detector=grounding_dino data.dataset.root=…` | test_pseudo_labels_grounding_dino_on_the_nuscenes_fixture |
 | `python scripts/export_raw_log.py town --out /data/raw_logs/town [--rig stp3]` | test_export_raw_log_from_the_town |
@@ -290,6 +292,49 @@ def test_make_tables_collects_a_multirun(synthetic_run, tmp_path):
     assert (
         sweep / "tables.tex"
     ).is_file() and "Ablation on the loss functions (Tab. 3)" in log  # printed too
+
+
+@pytest.mark.slow
+def test_drive_ablation_drives_each_job_and_make_tables_collects_the_drives(synthetic_run, tmp_path):
+    """A losses sweep of two jobs: row 6 a copy of the toy run, row 1 a job that reused it (so it drives
+    the twin's checkpoint). `drive_ablation.py` drives both on a short route, a second call drives
+    nothing, and `make_tables.py --closed-loop` lays the drives out: each row's DS is its route JSON's,
+    the paired difference of one checkpoint against itself is 0 and every claim reads inconclusive."""
+    _, run_dir, _ = synthetic_run
+    sweep = tmp_path / "multirun"
+    full, reused = sweep / "0", sweep / "1"
+    shutil.copytree(run_dir, full, ignore=shutil.ignore_patterns("tensorboard", "cl*"))
+    (reused / ".hydra").mkdir(parents=True)
+    for name in ("metrics.json", "per_sample.npz"):
+        shutil.copy(run_dir / name, reused / name)
+    (reused / "reused.json").write_text(json.dumps({"source": str(full)}))
+    seed = yaml.safe_load((run_dir / "config_resolved.yaml").read_text())["seed"]
+    for job, row in ((full, "all"), (reused, "imi")):
+        (job / ".hydra").mkdir(exist_ok=True)
+        (job / ".hydra" / "overrides.yaml").write_text(
+            yaml.safe_dump([f"+rows/losses={row}", f"seed={seed}"])
+        )
+    short = ["routes=smoke", "route_sets.smoke.count=1", "route_sets.smoke.length=60", "animate=false"]
+    drive = ["scripts/drive_ablation.py", str(sweep), "--tag", "cl_smoke", *short]
+    log = ok(run_script([*drive, "sim.score.timeout_per_metre=0.1"], REPO))
+    assert log.count("driving ->") == 2, log
+    assert ok(run_script([*drive, "sim.score.timeout_per_metre=0.1"], REPO)).count(": driven (") == 2
+    record = json.loads((reused / "cl_smoke" / "closed_loop" / "record.json").read_text())
+    assert str(full) in record["command"] and f"seed={seed}" in record["command"], record["command"]
+    ok(run_script(["scripts/make_tables.py", str(sweep), "--closed-loop", "cl_smoke"], REPO))
+    md = (sweep / "tables_cl_smoke.md").read_text()
+    (route,) = (full / "cl_smoke" / "closed_loop" / "uad").glob("*.json")
+    ds = json.loads(route.read_text())["ds"]
+    table = md.split("### Paired")[0].splitlines()
+    for row in (next(ln for ln in table if ln.startswith(f"| {n} |")) for n in (1, 6)):
+        assert f"| 1 | {ds:.2f} |" in row, md  # one seed driven, its one route's DS
+    assert sum("not driven" in ln for ln in table) == 4  # rows 2-5
+    paired = next(ln for ln in md.splitlines() if ln.startswith("| 1 (imi) | 1 |"))
+    assert "+0.00 [+0.00, +0.00]" in paired, paired
+    # rows 1 and 6 decide two claims (L2 read as DS, collision as collisions per km); the rest lack a row
+    closed = "closed loop 0 reproduced, 0 contradicted, 2 inconclusive, 6 not measured"
+    assert f"Claims: {closed};" in md, md
+    assert (sweep / "tables_cl_smoke.tex").is_file()
 
 
 @pytest.mark.slow
