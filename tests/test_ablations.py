@@ -66,7 +66,7 @@ def test_ablation_file_sweeps_exactly_the_tables_rows(name):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("experiment", [None, "synthetic"])
+@pytest.mark.parametrize("experiment", [None, "synthetic", "driving_contact"])
 def test_every_job_composes_to_its_row(experiment):
     """Compose each job as the sweep would; the values that differ from the table's base are the row's."""
     extra = [f"experiment={experiment}"] if experiment else []
