@@ -2,6 +2,7 @@
 
     python scripts/ground_contact_check.py [--split val] [--samples 40]                  # the label's geometry
     python scripts/ground_contact_check.py --run <run dir> [--batches 40] [--thresholds 0.3 0.5 0.7]
+    python scripts/ground_contact_check.py --run <run dir> --batches 80 --calibrate 0.05      # the stop's threshold
 
 Without `--run`: the synthetic town's perfect 2D boxes (`gt_boxes_2d`) of the driving rig, each bottom
 edge back-projected to the ground, against the object's 3D box: how far the edge's mid point lies from
@@ -11,6 +12,12 @@ its training read (the ROIs of the run's data), and, per stop threshold, the sha
 the stop cuts (anywhere, and inside its first second, what sets the controller's speed) and the share of
 the cut ones where the expert brakes for an obstacle (the sample's `braking` flag, as the train records'
 "val braking" rows).
+
+`--calibrate <share>` sets a checkpoint's stop threshold by a rule fixed before any drive: the highest
+threshold of the grid 0.05, 0.10, ..., 0.95 at which the stop cuts at least `share` of the split's plans
+inside their first second (the heads of different fits sit at different probabilities, so one fixed
+threshold stops one checkpoint often and another never). It prints the table on that grid and a last
+line `calibrated stop threshold: <p>` to pass as `+uad_model.ground_contact.stop_threshold=<p>`.
 """
 
 from __future__ import annotations
@@ -67,7 +74,9 @@ def label_geometry(split: str, samples: int, image_size) -> list[str]:
     return out
 
 
-def head_quality(run_dir: Path, split: str, batches: int, thresholds) -> list[str]:
+def head_quality(
+    run_dir: Path, split: str, batches: int, thresholds, calibrate: float | None = None
+) -> list[str]:
     from torchmetrics.classification import BinaryAUROC, BinaryAveragePrecision
 
     from uad.closed_loop.agents.uad import run_model_and_data
@@ -112,14 +121,32 @@ def head_quality(run_dir: Path, split: str, batches: int, thresholds) -> list[st
         "| stop threshold | plans cut | cut inside 1 s | of those, the expert brakes | braking samples cut inside 1 s |",
         "|---:|---:|---:|---:|---:|",
     ]
+    early_shares = []
     for p in thresholds:
         c, e = torch.cat(cut[p]), torch.cat(early[p])
+        early_shares.append(float(e.float().mean()))
         precision = f"{float(braking[e].float().mean()):.0%}" if e.any() else "n/a"
         recall = f"{float(e[braking].float().mean()):.0%}" if braking.any() else "n/a"
         out.append(
             f"| {p} | {float(c.float().mean()):.0%} | {float(e.float().mean()):.0%} | {precision} | {recall} |"
         )
+    if calibrate is not None:
+        chosen = calibrated_threshold(thresholds, early_shares, calibrate)
+        if chosen is None:
+            raise ValueError(
+                f"{run_dir}: no threshold of {list(thresholds)} cuts {calibrate:.0%} of the plans inside 1 s"
+            )
+        out += ["", f"calibrated stop threshold: {chosen} (cuts at least {calibrate:.0%} inside 1 s)"]
     return out
+
+
+CALIBRATION_GRID = tuple(round(0.05 * k, 2) for k in range(1, 20))
+
+
+def calibrated_threshold(thresholds, early_shares, share: float) -> float | None:
+    """The highest threshold whose share of plans cut inside 1 s is at least `share`; None if none is."""
+    passing = [p for p, e in zip(thresholds, early_shares) if e >= share]
+    return max(passing) if passing else None
 
 
 def _stop(model) -> tuple[float, float]:
@@ -139,11 +166,21 @@ def main(argv=None) -> None:
         "--batches", type=int, default=40, help="the split's first batches the head is scored on"
     )
     parser.add_argument("--thresholds", type=float, nargs="+", default=[0.3, 0.5, 0.7])
+    parser.add_argument(
+        "--calibrate",
+        type=float,
+        default=None,
+        metavar="SHARE",
+        help="print the stop threshold of the rule (on the grid 0.05..0.95, replacing --thresholds)",
+    )
     args = parser.parse_args(argv)
+    if args.calibrate is not None and not 0 < args.calibrate < 1:
+        raise SystemExit(f"ground_contact_check: --calibrate {args.calibrate} must be a share in (0, 1)")
     if args.run is None:
         lines = label_geometry(args.split, args.samples, args.image_size)
     else:
-        lines = head_quality(args.run, args.split, args.batches, args.thresholds)
+        thresholds = CALIBRATION_GRID if args.calibrate is not None else args.thresholds
+        lines = head_quality(args.run, args.split, args.batches, thresholds, args.calibrate)
     print("\n".join(lines))
 
 
