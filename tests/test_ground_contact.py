@@ -219,3 +219,29 @@ def test_a_bad_release_names_its_fields():
 
     with pytest.raises(ValueError, match="uad_stop_release: hold_ticks=0 and creep_ticks=4 must be >= 1"):
         StopRelease(hold_ticks=0)
+
+
+def _check_script():
+    import importlib.util
+
+    from train_helpers import REPO
+
+    spec = importlib.util.spec_from_file_location("gcc", REPO / "scripts" / "ground_contact_check.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_calibration_takes_the_highest_threshold_that_cuts_the_share():
+    """The rule of `ground_contact_check.py --calibrate`: the cut share falls as the threshold rises,
+    and the threshold kept is the highest whose share inside 1 s still reaches the one asked for."""
+    script = _check_script()
+    assert script.CALIBRATION_GRID[0] == 0.05 and script.CALIBRATION_GRID[-1] == 0.95
+    assert len(script.CALIBRATION_GRID) == 19
+    shares = [0.40, 0.21, 0.13, 0.07, 0.05, 0.0]
+    thresholds = [0.1, 0.2, 0.3, 0.35, 0.4, 0.5]
+    assert script.calibrated_threshold(thresholds, shares, 0.05) == 0.4
+    assert script.calibrated_threshold(thresholds, shares, 0.06) == 0.35
+    assert script.calibrated_threshold(thresholds, shares, 0.5) is None
+    with pytest.raises(SystemExit, match="--calibrate 1.5 must be a share in"):
+        script.main(["--run", "x", "--calibrate", "1.5"])
