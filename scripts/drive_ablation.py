@@ -10,11 +10,17 @@ already driven under the tag (its `<tag>/closed_loop/summary.json` exists) is sk
 sweep resumes where it was. Every drive of one tag must use the same overrides: the tag names them
 (e.g. `--tag cl_val_turns routes=val_turns workers=2 animate=false`). A failed drive is reported and
 the others go on; the exit status is 1 when any failed.
+
+`--calibrate-stop <share>` sets each job's ground-contact stop threshold by the rule of
+`scripts/ground_contact_check.py --calibrate <share>` on its val split (80 batches) before it drives
+(`+uad_model.ground_contact.stop_threshold=<p>`, written to `<job>/<tag>.calibration.md`): what
+`experiment=driving_contact` drives with (docs/closed_loop.md).
 """
 
 from __future__ import annotations
 
 import argparse
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -22,6 +28,8 @@ from pathlib import Path
 from uad.ablations.jobs import find_jobs, finished
 
 CLOSED_LOOP = Path(__file__).resolve().parent / "closed_loop.py"
+CONTACT_CHECK = Path(__file__).resolve().parent / "ground_contact_check.py"
+CALIBRATED = re.compile(r"calibrated stop threshold: ([0-9.]+)")
 SET_HERE = ("ckpt_path", "seed", "hydra.run.dir")  # each job's own; an override may not set them
 
 
@@ -40,6 +48,28 @@ def drive_command(job, tag: str, overrides: list[str]) -> list[str]:
     ]
 
 
+def calibrate(job, tag: str, share: float) -> str:
+    """The job's stop threshold by the calibration rule, as an override; raises with the script's error."""
+    ckpt = job.reused_from or str(job.path)
+    command = [
+        sys.executable,
+        str(CONTACT_CHECK),
+        "--run",
+        ckpt,
+        "--batches",
+        "80",
+        "--calibrate",
+        str(share),
+    ]
+    proc = subprocess.run(command, capture_output=True, text=True)
+    (job.path / f"{tag}.calibration.md").write_text(proc.stdout + proc.stderr)
+    found = CALIBRATED.search(proc.stdout)
+    if proc.returncode != 0 or found is None:
+        last = (proc.stderr.strip().splitlines() or ["no calibrated threshold printed"])[-1]
+        raise RuntimeError(f"calibration failed ({last})")
+    return f"+uad_model.ground_contact.stop_threshold={found.group(1)}"
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -48,6 +78,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--tag", required=True, help="the drives' folder name in each job dir")
     parser.add_argument(
         "overrides", nargs="*", help="scripts/closed_loop.py overrides (routes=..., workers=...)"
+    )
+    parser.add_argument(
+        "--calibrate-stop",
+        type=float,
+        default=None,
+        metavar="SHARE",
+        help="set each job's stop threshold by ground_contact_check.py --calibrate SHARE first",
     )
     args = parser.parse_intermixed_args(argv)
     if "/" in args.tag or args.tag in ("", ".", ".."):
@@ -66,10 +103,21 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{row.key} seed {job.seed}: driven ({out})")
                 continue
             log = job.path / f"{args.tag}.log"
-            print(f"{row.key} seed {job.seed}: driving -> {out} (log {log})", flush=True)
+            overrides = list(args.overrides)
+            if args.calibrate_stop is not None:
+                try:
+                    overrides.append(calibrate(job, args.tag, args.calibrate_stop))
+                except RuntimeError as err:
+                    failed.append(
+                        f"{row.key} seed {job.seed}: {err}, see {job.path / args.tag}.calibration.md"
+                    )
+                    continue
+            print(
+                f"{row.key} seed {job.seed}: driving -> {out} (log {log}) {' '.join(overrides)}", flush=True
+            )
             with log.open("w") as handle:
                 code = subprocess.call(
-                    drive_command(job, args.tag, args.overrides), stdout=handle, stderr=subprocess.STDOUT
+                    drive_command(job, args.tag, overrides), stdout=handle, stderr=subprocess.STDOUT
                 )
             if code != 0:
                 failed.append(f"{row.key} seed {job.seed}: exit {code}, see {log}")

@@ -395,6 +395,22 @@ def test_driving_experiment_trains_on_recovery_drives(tmp_path, experiment):
         assert json.loads(route.read_text())["ticks"], f"{agent} planned no tick"
 
 
+def check_calibration(proc, share: float) -> None:
+    """`--calibrate <share>` printed the grid's table and chose its highest threshold whose share cut
+    inside 1 s reaches `share`, or, where none does, said so and exited non-zero."""
+    log = proc.stdout + proc.stderr
+    early = {
+        float(p): int(e) / 100
+        for p, e in re.findall(r"^\| ([0-9.]+) \| \d+% \| (\d+)% \|", proc.stdout, re.M)
+    }
+    passing = [p for p, e in early.items() if e >= share]
+    if proc.returncode == 0:
+        assert len(early) == 19, proc.stdout[-2000:]  # the grid 0.05 ... 0.95
+        assert f"calibrated stop threshold: {max(passing)} " in proc.stdout, proc.stdout[-2000:]
+    else:
+        assert not passing and "cuts 1% of the plans inside 1 s" in log, log[-2000:]
+
+
 def check_contact_run(tmp_path, check) -> None:
     """`check` (`python scripts/ground_contact_check.py --run <run>`) scored the head; then
     `scripts/closed_loop.py` drives the checkpoint with `+uad_model.ground_contact.stop_threshold` and
@@ -407,6 +423,10 @@ def check_contact_run(tmp_path, check) -> None:
     assert proc.returncode == 0, log[-4000:]
     assert re.search(r"per cell and group: AP [0-9.]+, AUROC [0-9.]+", log), log[-2000:]
     assert re.search(r"\| 0\.5 \| \d+% \| \d+% \|", log), log[-2000:]  # a row per stop threshold
+    calibrated = run_script(
+        ["scripts/ground_contact_check.py", "--run", str(run), "--batches", "1", "--calibrate", "0.01"], REPO
+    )
+    check_calibration(calibrated, 0.01)
     out = tmp_path / "cl_stop"
     short = ["routes=smoke", "route_sets.smoke.count=1", "route_sets.smoke.length=60", "animate=false"]
     command = ["scripts/closed_loop.py", f"ckpt_path={run}", "agent=[uad]", "sim.score.timeout_per_metre=0.1"]

@@ -39,6 +39,7 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `python train.py experiment=driving_crossers` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
 | `python train.py experiment=driving_contact` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
 | `python scripts/ground_contact_check.py [--run <run dir>]` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
+| `python scripts/ground_contact_check.py --run <run dir> --batches 80 --calibrate 0.05` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
 | `python scripts/aggregate.py [recipe=driving] [init_ckpt=<run dir>]` | tests/test_driven_data.py::test_aggregation_loop_runs_at_toy_size_through_its_command |
 | `python scripts/data_stats.py --split train --recovery 48` | tests/test_driven_data.py::test_data_stats_shows_how_far_recovery_samples_lie_from_the_lane |
 | `python scripts/records_table.py docs/results/records/<table>.yaml` | tests/test_records_table.py::test_there_are_manifests_and_the_command_prints_them |
@@ -335,6 +336,11 @@ def test_drive_ablation_drives_each_job_and_make_tables_collects_the_drives(synt
     closed = "closed loop 0 reproduced, 0 contradicted, 2 inconclusive, 6 not measured"
     assert f"Claims: {closed};" in md, md
     assert (sweep / "tables_cl_smoke.tex").is_file()
+    # the stop's calibration needs a ground-contact head: the toy model has none, so no job drives
+    calibrated = run_script([*drive[:3], "cl_cal", "--calibrate-stop", "0.05", *short], REPO)
+    assert calibrated.returncode == 1, calibrated.stdout[-2000:]
+    assert calibrated.stdout.count("calibration failed") == 2 and "no ground-contact head" in calibrated.stdout
+    assert not (full / "cl_cal").exists() and (full / "cl_cal.calibration.md").is_file()
 
 
 @pytest.mark.slow
