@@ -339,7 +339,9 @@ def test_drive_ablation_drives_each_job_and_make_tables_collects_the_drives(synt
     # the stop's calibration needs a ground-contact head: the toy model has none, so no job drives
     calibrated = run_script([*drive[:3], "cl_cal", "--calibrate-stop", "0.05", *short], REPO)
     assert calibrated.returncode == 1, calibrated.stdout[-2000:]
-    assert calibrated.stdout.count("calibration failed") == 2 and "no ground-contact head" in calibrated.stdout
+    assert (
+        calibrated.stdout.count("calibration failed") == 2 and "no ground-contact head" in calibrated.stdout
+    )
     assert not (full / "cl_cal").exists() and (full / "cl_cal.calibration.md").is_file()
 
 
