@@ -406,3 +406,18 @@ def test_closed_loop_collection_errors_name_the_tag_and_the_override(tmp_path):
     with pytest.raises(SystemExit, match="--tag 'a/b' must be a plain folder name"):
         drive.main([str(sweep), "--tag", "a/b"])
     assert drive.main([str(sweep), "--tag", "cl_val"]) == 0  # driven already: nothing to run
+
+
+def test_the_sweep_dir_resolves_before_any_job_runs():
+    """Hydra's sweeper resolves `hydra.sweep.dir` before it sets the Hydra config a job's `${hydra:...}`
+    reads, so the documented `python train.py -m ablation=<table> experiment=...` must not go through it."""
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(CONFIG_DIR, version_base="1.3"):
+        for name in TABLES:
+            cfg = compose(
+                "train", overrides=[f"ablation={name}", "experiment=synthetic"], return_hydra_config=True
+            )
+            sweep = OmegaConf.select(cfg, "hydra.sweep.dir")  # resolved here, with no Hydra config set
+            assert f"/train/ablation-{name}-synthetic/multiruns/" in sweep, sweep
+        plain = compose("train", overrides=["experiment=synthetic"], return_hydra_config=True)
+        assert "/train/synthetic/multiruns/" in OmegaConf.select(plain, "hydra.sweep.dir")

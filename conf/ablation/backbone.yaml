@@ -13,6 +13,9 @@ defaults:
 run_name: ablation-backbone-${hydra:runtime.choices.experiment}
 
 hydra:
+  # the sweeper resolves this before any job runs, when `${hydra:...}` (run_name) cannot resolve yet
+  sweep:
+    dir: ${paths.log_dir}/${task_name}/ablation-backbone-${hydra.runtime.choices.experiment}/multiruns/${now:%Y-%m-%d_%H-%M-%S-%f}
   sweeper:
     params:
       +rows/backbone: r50_none,r50_imagenet,r101_none,r101_imagenet,r101_coco,r101_nuimages

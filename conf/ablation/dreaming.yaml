@@ -12,6 +12,9 @@ defaults:
 run_name: ablation-dreaming-${hydra:runtime.choices.experiment}
 
 hydra:
+  # the sweeper resolves this before any job runs, when `${hydra:...}` (run_name) cannot resolve yet
+  sweep:
+    dir: ${paths.log_dir}/${task_name}/ablation-dreaming-${hydra.runtime.choices.experiment}/multiruns/${now:%Y-%m-%d_%H-%M-%S-%f}
   sweeper:
     params:
       +rows/dreaming: none,circular,dreaming_loss,both

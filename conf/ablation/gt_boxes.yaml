@@ -12,6 +12,9 @@ defaults:
 run_name: ablation-gt_boxes-${hydra:runtime.choices.experiment}
 
 hydra:
+  # the sweeper resolves this before any job runs, when `${hydra:...}` (run_name) cannot resolve yet
+  sweep:
+    dir: ${paths.log_dir}/${task_name}/ablation-gt_boxes-${hydra.runtime.choices.experiment}/multiruns/${now:%Y-%m-%d_%H-%M-%S-%f}
   sweeper:
     params:
       +rows/gt_boxes: r50_pseudo,r50_gt,r101_pseudo,r101_gt

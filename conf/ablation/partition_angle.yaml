@@ -12,6 +12,9 @@ defaults:
 run_name: ablation-partition_angle-${hydra:runtime.choices.experiment}
 
 hydra:
+  # the sweeper resolves this before any job runs, when `${hydra:...}` (run_name) cannot resolve yet
+  sweep:
+    dir: ${paths.log_dir}/${task_name}/ablation-partition_angle-${hydra.runtime.choices.experiment}/multiruns/${now:%Y-%m-%d_%H-%M-%S-%f}
   sweeper:
     params:
       +rows/partition_angle: theta_1,theta_2,theta_4,theta_8,theta_15,theta_30

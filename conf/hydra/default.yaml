@@ -3,7 +3,7 @@
 run:
   dir: ${paths.log_dir}/${task_name}/${run_name}/runs/${now:%Y-%m-%d_%H-%M-%S-%f}
 sweep:
-  dir: ${paths.log_dir}/${task_name}/${run_name}/multiruns/${now:%Y-%m-%d_%H-%M-%S-%f}
+  dir: ${paths.log_dir}/${task_name}/${hydra.runtime.choices.experiment}/multiruns/${now:%Y-%m-%d_%H-%M-%S-%f}  # not run_name: its ${hydra:...} resolves only inside a job
   subdir: ${hydra.job.num}
 job:
   chdir: false
