@@ -25,6 +25,9 @@ uad_model: {}
 # held by the stop, drive the plan without it for creep_ticks; null = the stop holds for as long as its
 # contact lies on the path. e.g. 'uad_stop_release={hold_ticks: 20, creep_ticks: 4}'
 uad_stop_release: null
+# read the run's drive.yaml (its calibrated stop threshold and release, written after its fit:
+# uad.closed_loop.drive_settings); the two settings above win where set. false: the checkpoint alone
+drive_settings: true
 animate: true             # one GIF per agent and route
 workers: 1                # routes driven in parallel worker processes (the same results as 1)
 animation:

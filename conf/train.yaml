@@ -34,6 +34,13 @@ evaluate: true
 # routes of conf/closed_loop.yaml) | a route set's name; logs closed_loop/* (driving score, route
 # completion, ...). The table with the expert and the baselines: scripts/closed_loop.py ckpt_path=<run dir>
 closed_loop: false
+# settings chosen after the fit that act only when the checkpoint drives (uad.closed_loop.drive_settings):
+# written to <run dir>/drive.yaml, which scripts/closed_loop.py ckpt_path=<run dir> reads. Never part of
+# the fit or of its open-loop evaluation (and not of the run-reuse fingerprint)
+drive:
+  stop_calibration: null    # a share: the ground-contact stop's threshold cutting it of the val plans inside 1 s
+  calibration_batches: 80   # val batches the calibration reads
+  stop_release: null        # {hold_ticks, creep_ticks}: the stop's release (uad.closed_loop.stop_release)
 # non-visual baseline rows scored beside the model (uad.baselines, fitted on the train split's
 # non-camera inputs and trajectories, no images); [] for none. The tables compare the model with the
 # one that reads its own non-camera inputs (ego_motion_mlp, or ego_state_mlp with ego status)

@@ -5,31 +5,29 @@
 
 Each counted job that left metrics.json is driven by `scripts/closed_loop.py ckpt_path=<job>
 seed=<job's seed> agent=[uad] <overrides> hydra.run.dir=<job>/<tag>` in its own process (log:
-`<job>/<tag>.log`); a job that reused a twin (`reused.json`) drives the twin's checkpoint. A job
-already driven under the tag (its `<tag>/closed_loop/summary.json` exists) is skipped, so a stopped
-sweep resumes where it was. Every drive of one tag must use the same overrides: the tag names them
-(e.g. `--tag cl_val_turns routes=val_turns workers=2 animate=false`). A failed drive is reported and
-the others go on; the exit status is 1 when any failed.
+`<job>/<tag>.log`). A drive belongs to the checkpoint: a job that reused a twin (`reused.json`) drives
+the twin's checkpoint into the twin's run dir, so every table that holds the same run shares one
+drive. A checkpoint already driven under the tag (its `<tag>/closed_loop/summary.json` exists) is
+skipped, so a stopped sweep resumes where it was. Every drive of one tag must use the same overrides:
+the tag names them (e.g. `--tag cl_val_turns routes=val_turns workers=2 animate=false`). A failed drive
+is reported and the others go on; the exit status is 1 when any failed.
 
-`--calibrate-stop <share>` sets each job's ground-contact stop threshold by the rule of
-`scripts/ground_contact_check.py --calibrate <share>` on its val split (80 batches) before it drives
-(`+uad_model.ground_contact.stop_threshold=<p>`, written to `<job>/<tag>.calibration.md`): what
-`experiment=driving_contact` drives with (docs/closed_loop.md).
+Each run drives with its own drive settings (`<run>/drive.yaml`: the calibrated stop threshold and the
+stop's release of `experiment=driving_contact`, `uad.closed_loop.drive_settings`); a run from before
+them gets its file from `scripts/drive_settings.py <run>`.
 """
 
 from __future__ import annotations
 
 import argparse
-import re
 import subprocess
 import sys
 from pathlib import Path
 
+from uad.ablations.driven import drive_dir
 from uad.ablations.jobs import find_jobs, finished
 
 CLOSED_LOOP = Path(__file__).resolve().parent / "closed_loop.py"
-CONTACT_CHECK = Path(__file__).resolve().parent / "ground_contact_check.py"
-CALIBRATED = re.compile(r"calibrated stop threshold: ([0-9.]+)")
 SET_HERE = ("ckpt_path", "seed", "hydra.run.dir")  # each job's own; an override may not set them
 
 
@@ -44,30 +42,8 @@ def drive_command(job, tag: str, overrides: list[str]) -> list[str]:
         *seed,
         *agent,
         *overrides,
-        f"hydra.run.dir={job.path / tag}",
+        f"hydra.run.dir={drive_dir(job, tag)}",
     ]
-
-
-def calibrate(job, tag: str, share: float) -> str:
-    """The job's stop threshold by the calibration rule, as an override; raises with the script's error."""
-    ckpt = job.reused_from or str(job.path)
-    command = [
-        sys.executable,
-        str(CONTACT_CHECK),
-        "--run",
-        ckpt,
-        "--batches",
-        "80",
-        "--calibrate",
-        str(share),
-    ]
-    proc = subprocess.run(command, capture_output=True, text=True)
-    (job.path / f"{tag}.calibration.md").write_text(proc.stdout + proc.stderr)
-    found = CALIBRATED.search(proc.stdout)
-    if proc.returncode != 0 or found is None:
-        last = (proc.stderr.strip().splitlines() or ["no calibrated threshold printed"])[-1]
-        raise RuntimeError(f"calibration failed ({last})")
-    return f"+uad_model.ground_contact.stop_threshold={found.group(1)}"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -78,13 +54,6 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--tag", required=True, help="the drives' folder name in each job dir")
     parser.add_argument(
         "overrides", nargs="*", help="scripts/closed_loop.py overrides (routes=..., workers=...)"
-    )
-    parser.add_argument(
-        "--calibrate-stop",
-        type=float,
-        default=None,
-        metavar="SHARE",
-        help="set each job's stop threshold by ground_contact_check.py --calibrate SHARE first",
     )
     args = parser.parse_intermixed_args(argv)
     if "/" in args.tag or args.tag in ("", ".", ".."):
@@ -98,26 +67,15 @@ def main(argv: list[str] | None = None) -> int:
     failed = []
     for row in table.rows:
         for job in finished(jobs.get(row.key)):
-            out = job.path / args.tag
+            out = drive_dir(job, args.tag)
             if (out / "closed_loop" / "summary.json").is_file():
                 print(f"{row.key} seed {job.seed}: driven ({out})")
                 continue
-            log = job.path / f"{args.tag}.log"
-            overrides = list(args.overrides)
-            if args.calibrate_stop is not None:
-                try:
-                    overrides.append(calibrate(job, args.tag, args.calibrate_stop))
-                except RuntimeError as err:
-                    failed.append(
-                        f"{row.key} seed {job.seed}: {err}, see {job.path / args.tag}.calibration.md"
-                    )
-                    continue
-            print(
-                f"{row.key} seed {job.seed}: driving -> {out} (log {log}) {' '.join(overrides)}", flush=True
-            )
+            log = out.parent / f"{args.tag}.log"
+            print(f"{row.key} seed {job.seed}: driving -> {out} (log {log})", flush=True)
             with log.open("w") as handle:
                 code = subprocess.call(
-                    drive_command(job, args.tag, overrides), stdout=handle, stderr=subprocess.STDOUT
+                    drive_command(job, args.tag, args.overrides), stdout=handle, stderr=subprocess.STDOUT
                 )
             if code != 0:
                 failed.append(f"{row.key} seed {job.seed}: exit {code}, see {log}")

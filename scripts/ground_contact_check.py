@@ -15,8 +15,8 @@ the cut ones where the expert brakes for an obstacle (the sample's `braking` fla
 
 `--calibrate <share>` sets a checkpoint's stop threshold by a rule fixed before any drive: the highest
 threshold of the grid 0.05, 0.10, ..., 0.95 at which the stop cuts at least `share` of the split's plans
-inside their first second (the heads of different fits sit at different probabilities, so one fixed
-threshold stops one checkpoint often and another never). It prints the table on that grid and a last
+inside their first second (`uad.closed_loop.stop_calibration`; `experiment=driving_contact` writes it
+into its run after the fit, `uad.closed_loop.drive_settings`). It prints the table on that grid and a last
 line `calibrated stop threshold: <p>` to pass as `+uad_model.ground_contact.stop_threshold=<p>`.
 """
 
@@ -80,8 +80,8 @@ def head_quality(
     from torchmetrics.classification import BinaryAUROC, BinaryAveragePrecision
 
     from uad.closed_loop.agents.uad import run_model_and_data
+    from uad.closed_loop.stop_calibration import calibrated_threshold, stop_cuts
     from uad.metrics.breakdown import flags_of
-    from uad.model.ground_contact import stop_before_contact
 
     model, datamodule = run_model_and_data(run_dir, "validate" if split == "val" else "test")
     if model.contact is None:
@@ -102,12 +102,9 @@ def head_quality(
             auroc.update(prob.flatten(), target.flatten())
             positives, cells = positives + int(target.sum()), cells + target.numel()
             braking.append(flags_of(batch, "braking"))
-            heeded = model.contact.stop_map(out["contact_logit"])  # (B, H, W)
-            for p in thresholds:
-                stopped, _ = stop_before_contact(out["traj"], heeded, model.contact.grid, p, *_stop(model))
-                changed = (stopped != out["traj"]).any(-1)  # (B, T)
-                cut[p].append(changed.any(1))
-                early[p].append(changed[:, :2].any(1))  # the first 1 s: waypoints at 0.5 and 1.0 s
+            for p, (anywhere, inside) in stop_cuts(model, out, thresholds).items():
+                cut[p].append(anywhere)
+                early[p].append(inside)
     braking = torch.cat(braking)
     out = [
         f"{run_dir}, {split} split, first {batches} batches ({len(braking)} samples): contact cells "
@@ -140,20 +137,6 @@ def head_quality(
     return out
 
 
-CALIBRATION_GRID = tuple(round(0.05 * k, 2) for k in range(1, 20))
-
-
-def calibrated_threshold(thresholds, early_shares, share: float) -> float | None:
-    """The highest threshold whose share of plans cut inside 1 s is at least `share`; None if none is."""
-    passing = [p for p, e in zip(thresholds, early_shares) if e >= share]
-    return max(passing) if passing else None
-
-
-def _stop(model) -> tuple[float, float]:
-    cfg = model.config.ground_contact
-    return cfg.stop_half_width, cfg.stop_margin
-
-
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -176,6 +159,8 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     if args.calibrate is not None and not 0 < args.calibrate < 1:
         raise SystemExit(f"ground_contact_check: --calibrate {args.calibrate} must be a share in (0, 1)")
+    from uad.closed_loop.stop_calibration import CALIBRATION_GRID
+
     if args.run is None:
         lines = label_geometry(args.split, args.samples, args.image_size)
     else:

@@ -10,6 +10,7 @@ import re
 import numpy as np
 import pytest
 import torch
+from omegaconf import OmegaConf
 
 from train_helpers import REPO
 from uad.closed_loop import ClosedLoopConfig, run_route
@@ -345,6 +346,8 @@ def test_driving_experiment_trains_on_recovery_drives(tmp_path, experiment):
         "baseline=[mean_trajectory]" if experiment == "driving" else "baseline=true",
         "callbacks.visualization=null",
     ]
+    if experiment == "driving_contact":
+        toy += ["drive.stop_calibration=0.01", "drive.calibration_batches=1"]
     proc = run_script(
         [
             "train.py",
@@ -364,11 +367,14 @@ def test_driving_experiment_trains_on_recovery_drives(tmp_path, experiment):
     if experiment == "driving_crossers":  # the recovery drive and the clean scenes hold the crossers
         assert load_round(round_file)["episodes"][0]["crossers"] == 3
         assert len(list((tmp_path / "cache" / "synthetic").rglob("town-train-*-c3-*.pt"))) >= 1
-    if experiment == "driving_contact":
-        check = run_script(
-            ["scripts/ground_contact_check.py", "--run", str(tmp_path / "run"), "--batches", "1"], REPO
-        )
-        return check_contact_run(tmp_path, check)
+    if experiment == "driving_contact":  # its drive settings by the rule, at toy size
+        assert "drive settings: " in proc.stdout + proc.stderr
+        run = tmp_path / "run"
+        check = run_script(["scripts/ground_contact_check.py", "--run", str(run), "--batches", "1"], REPO)
+        written = OmegaConf.to_container(OmegaConf.load(run / "drive.yaml"))  # the fit's
+        (run / "drive.yaml").unlink()  # written again after the fact, with another release
+        rewritten = run_script(["scripts/drive_settings.py", str(run), "--release", "2", "1"], REPO)
+        return check_contact_run(tmp_path, check, written, rewritten)
     if experiment != "driving_path":
         return
     metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
@@ -411,10 +417,11 @@ def check_calibration(proc, share: float) -> None:
         assert not passing and "cuts 1% of the plans inside 1 s" in log, log[-2000:]
 
 
-def check_contact_run(tmp_path, check) -> None:
-    """`check` (`python scripts/ground_contact_check.py --run <run>`) scored the head; then
-    `scripts/closed_loop.py` drives the checkpoint with `+uad_model.ground_contact.stop_threshold` and
-    the stop's release, both recorded in its run record."""
+def check_contact_run(tmp_path, check, written: dict, rewritten) -> None:
+    """`check` (`python scripts/ground_contact_check.py --run <run>`) scored the head; the fit wrote
+    drive.yaml (`written`) by the rule `--calibrate` prints, and `rewritten` (`scripts/drive_settings.py
+    <run> --release 2 1`) wrote it again; then `scripts/closed_loop.py ckpt_path=<run>` drives with the
+    file's release and the command line's `+uad_model.ground_contact.stop_threshold`, as its record says."""
     from train_helpers import run_script
 
     run = tmp_path / "run"
@@ -427,13 +434,27 @@ def check_contact_run(tmp_path, check) -> None:
         ["scripts/ground_contact_check.py", "--run", str(run), "--batches", "1", "--calibrate", "0.01"], REPO
     )
     check_calibration(calibrated, 0.01)
+    # the fit's drive.yaml follows the same rule (the toy run: drive.stop_calibration=0.01 over 1 batch)
+    chosen = re.search(r"calibrated stop threshold: ([0-9.]+)", calibrated.stdout)
+    assert written.get("stop_threshold") == (float(chosen.group(1)) if chosen else None), written
+    assert (
+        written["stop_release"] == {"hold_ticks": 20, "creep_ticks": 4}
+        and written["checkpoint"] == "last.ckpt"
+    )
+    assert json.loads((run / "record.json").read_text())["drive_settings"] == written
+    assert rewritten.returncode == 0, (rewritten.stdout + rewritten.stderr)[-4000:]
+    assert OmegaConf.to_container(OmegaConf.load(run / "drive.yaml")) == {
+        **written,
+        "stop_release": {"hold_ticks": 2, "creep_ticks": 1},
+    }
+    # a plain drive reads drive.yaml; a setting on its command line wins over the file's
     out = tmp_path / "cl_stop"
     short = ["routes=smoke", "route_sets.smoke.count=1", "route_sets.smoke.length=60", "animate=false"]
     command = ["scripts/closed_loop.py", f"ckpt_path={run}", "agent=[uad]", "sim.score.timeout_per_metre=0.1"]
     command += [*short, "+uad_model.ground_contact.stop_threshold=0.5", f"hydra.run.dir={out}"]
-    command += ["uad_stop_release={hold_ticks:2,creep_ticks:1}"]
     proc = run_script(command, REPO)
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
+    assert "the run's drive settings (" in proc.stdout + proc.stderr
     record = json.loads((out / "closed_loop" / "record.json").read_text())
     assert record["uad_model"] == {"ground_contact": {"stop_threshold": 0.5}}
     assert record["uad_stop_release"] == {"hold_ticks": 2, "creep_ticks": 1}

@@ -233,15 +233,47 @@ def _check_script():
 
 
 def test_calibration_takes_the_highest_threshold_that_cuts_the_share():
-    """The rule of `ground_contact_check.py --calibrate`: the cut share falls as the threshold rises,
-    and the threshold kept is the highest whose share inside 1 s still reaches the one asked for."""
-    script = _check_script()
-    assert script.CALIBRATION_GRID[0] == 0.05 and script.CALIBRATION_GRID[-1] == 0.95
-    assert len(script.CALIBRATION_GRID) == 19
+    """The rule of `ground_contact_check.py --calibrate` and of drive.yaml: the cut share falls as the
+    threshold rises, and the threshold kept is the highest whose share inside 1 s still reaches the one
+    asked for."""
+    from uad.closed_loop.stop_calibration import CALIBRATION_GRID, calibrated_threshold
+
+    assert CALIBRATION_GRID[0] == 0.05 and CALIBRATION_GRID[-1] == 0.95 and len(CALIBRATION_GRID) == 19
     shares = [0.40, 0.21, 0.13, 0.07, 0.05, 0.0]
     thresholds = [0.1, 0.2, 0.3, 0.35, 0.4, 0.5]
-    assert script.calibrated_threshold(thresholds, shares, 0.05) == 0.4
-    assert script.calibrated_threshold(thresholds, shares, 0.06) == 0.35
-    assert script.calibrated_threshold(thresholds, shares, 0.5) is None
+    assert calibrated_threshold(thresholds, shares, 0.05) == 0.4
+    assert calibrated_threshold(thresholds, shares, 0.06) == 0.35
+    assert calibrated_threshold(thresholds, shares, 0.5) is None
     with pytest.raises(SystemExit, match="--calibrate 1.5 must be a share in"):
-        script.main(["--run", "x", "--calibrate", "1.5"])
+        _check_script().main(["--run", "x", "--calibrate", "1.5"])
+
+
+def test_drive_settings_fill_what_the_command_line_leaves_unset(tmp_path):
+    """drive.yaml's threshold and release apply where the drive's command line sets none; a threshold
+    calibrated on another checkpoint of the run is not applied; bad files and nodes are named."""
+    from omegaconf import OmegaConf
+
+    from uad.closed_loop.drive_settings import apply_drive_settings, drive_config, read_drive_settings
+
+    release = {"hold_ticks": 20, "creep_ticks": 4}
+    settings = {"stop_threshold": 0.3, "stop_release": release, "checkpoint": "last.ckpt"}
+    assert apply_drive_settings(settings, {}, None) == ({"ground_contact": {"stop_threshold": 0.3}}, release)
+    mine = {"ground_contact": {"stop_threshold": 0.5}}
+    assert apply_drive_settings(settings, mine, {"hold_ticks": 2, "creep_ticks": 1}) == (
+        mine,
+        {"hold_ticks": 2, "creep_ticks": 1},
+    )
+    (tmp_path / "checkpoints").mkdir()
+    OmegaConf.save(OmegaConf.create(settings), tmp_path / "drive.yaml")
+    assert read_drive_settings(str(tmp_path / "checkpoints" / "last.ckpt")) == settings
+    assert "stop_threshold" not in read_drive_settings(str(tmp_path / "checkpoints" / "epoch=3.ckpt"))
+    assert read_drive_settings(str(tmp_path / "elsewhere" / "checkpoints" / "last.ckpt")) == {}
+    OmegaConf.save(OmegaConf.create({"stop_treshold": 0.3}), tmp_path / "drive.yaml")
+    with pytest.raises(ValueError, match=r"drive.yaml: unknown key\(s\) \['stop_treshold'\]"):
+        read_drive_settings(str(tmp_path / "checkpoints" / "last.ckpt"))
+    with pytest.raises(ValueError, match=r"drive: unknown key\(s\) \['stop_calibrate'\]"):
+        drive_config({"stop_calibrate": 0.05})
+    with pytest.raises(ValueError, match=r"drive.stop_calibration=5.0 must be a share in \(0, 1\)"):
+        drive_config({"stop_calibration": 5.0})
+    with pytest.raises(ValueError, match="uad_stop_release: hold_ticks=0"):
+        drive_config({"stop_release": {"hold_ticks": 0, "creep_ticks": 4}})

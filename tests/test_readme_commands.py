@@ -40,6 +40,7 @@ refuse a bad value and fail fast without a server (its pure parts: tests/test_ca
 | `python train.py experiment=driving_contact` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
 | `python scripts/ground_contact_check.py [--run <run dir>]` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
 | `python scripts/ground_contact_check.py --run <run dir> --batches 80 --calibrate 0.05` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
+| `python scripts/drive_settings.py <run dir> [--stop-calibration 0.05] [--release 20 4]` | tests/test_driven_data.py::test_driving_experiment_trains_on_recovery_drives |
 | `python scripts/aggregate.py [recipe=driving] [init_ckpt=<run dir>]` | tests/test_driven_data.py::test_aggregation_loop_runs_at_toy_size_through_its_command |
 | `python scripts/data_stats.py --split train --recovery 48` | tests/test_driven_data.py::test_data_stats_shows_how_far_recovery_samples_lie_from_the_lane |
 | `python scripts/records_table.py docs/results/records/<table>.yaml` | tests/test_records_table.py::test_there_are_manifests_and_the_command_prints_them |
@@ -297,10 +298,11 @@ def test_make_tables_collects_a_multirun(synthetic_run, tmp_path):
 
 @pytest.mark.slow
 def test_drive_ablation_drives_each_job_and_make_tables_collects_the_drives(synthetic_run, tmp_path):
-    """A losses sweep of two jobs: row 6 a copy of the toy run, row 1 a job that reused it (so it drives
-    the twin's checkpoint). `drive_ablation.py` drives both on a short route, a second call drives
-    nothing, and `make_tables.py --closed-loop` lays the drives out: each row's DS is its route JSON's,
-    the paired difference of one checkpoint against itself is 0 and every claim reads inconclusive."""
+    """A losses sweep of two jobs: row 6 a copy of the toy run, row 1 a job that reused it (so both rows
+    are one checkpoint, driven once into the twin's run dir). `drive_ablation.py` drives it on a short
+    route, a second call drives nothing, and `make_tables.py --closed-loop` lays the drives out: each
+    row's DS is its route JSON's, the paired difference of one checkpoint against itself is 0 and every
+    claim reads inconclusive."""
     _, run_dir, _ = synthetic_run
     sweep = tmp_path / "multirun"
     full, reused = sweep / "0", sweep / "1"
@@ -318,9 +320,10 @@ def test_drive_ablation_drives_each_job_and_make_tables_collects_the_drives(synt
     short = ["routes=smoke", "route_sets.smoke.count=1", "route_sets.smoke.length=60", "animate=false"]
     drive = ["scripts/drive_ablation.py", str(sweep), "--tag", "cl_smoke", *short]
     log = ok(run_script([*drive, "sim.score.timeout_per_metre=0.1"], REPO))
-    assert log.count("driving ->") == 2, log
+    assert log.count("driving ->") == 1 and log.count(": driven (") == 1, log
     assert ok(run_script([*drive, "sim.score.timeout_per_metre=0.1"], REPO)).count(": driven (") == 2
-    record = json.loads((reused / "cl_smoke" / "closed_loop" / "record.json").read_text())
+    assert not (reused / "cl_smoke").exists()
+    record = json.loads((full / "cl_smoke" / "closed_loop" / "record.json").read_text())
     assert str(full) in record["command"] and f"seed={seed}" in record["command"], record["command"]
     ok(run_script(["scripts/make_tables.py", str(sweep), "--closed-loop", "cl_smoke"], REPO))
     md = (sweep / "tables_cl_smoke.md").read_text()
@@ -336,13 +339,11 @@ def test_drive_ablation_drives_each_job_and_make_tables_collects_the_drives(synt
     closed = "closed loop 0 reproduced, 0 contradicted, 2 inconclusive, 6 not measured"
     assert f"Claims: {closed};" in md, md
     assert (sweep / "tables_cl_smoke.tex").is_file()
-    # the stop's calibration needs a ground-contact head: the toy model has none, so no job drives
-    calibrated = run_script([*drive[:3], "cl_cal", "--calibrate-stop", "0.05", *short], REPO)
-    assert calibrated.returncode == 1, calibrated.stdout[-2000:]
-    assert (
-        calibrated.stdout.count("calibration failed") == 2 and "no ground-contact head" in calibrated.stdout
-    )
-    assert not (full / "cl_cal").exists() and (full / "cl_cal.calibration.md").is_file()
+    # the stop's calibration (drive.yaml) needs a ground-contact head: the toy model has none
+    calibrated = run_script(["scripts/drive_settings.py", str(full), "--stop-calibration", "0.05"], REPO)
+    log = calibrated.stdout + calibrated.stderr
+    assert calibrated.returncode != 0 and "drive.stop_calibration=0.05: checkpoint" in log, log[-2000:]
+    assert "has no ground-contact head" in log and not (full / "drive.yaml").exists()
 
 
 @pytest.mark.slow

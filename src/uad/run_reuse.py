@@ -8,7 +8,8 @@ nothing; `scripts/make_tables.py` shows the cell as usual and says "reused from"
 
 Fingerprint: sha256 of the job's resolved config (`config_resolved.yaml`) without what cannot change a
 result: `COSMETIC` top-level keys (paths, names, tags, loggers, the reuse switch, ckpt_path: a resumed
-run ends where an uninterrupted one does), display-only callbacks and trainer flags, and the job's own
+run ends where an uninterrupted one does; drive: settings written after the fit for its drives, which
+a reused job's drives take from its twin's run), display-only callbacks and trainer flags, and the job's own
 output directory inside any value. The model node is normalised through `UADConfig` to the values
 that differ from its defaults (a row that spells out a default, e.g. `detection_head.enabled: false`,
 equals a config without it, and a field added to the code later with a default does not change the
@@ -40,7 +41,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-COSMETIC = ("hydra", "paths", "run_name", "task_name", "tags", "logger", "reuse", "ckpt_path")
+COSMETIC = ("hydra", "paths", "run_name", "task_name", "tags", "logger", "reuse", "ckpt_path", "drive")
 DISPLAY_CALLBACKS = ("rich_progress_bar", "visualization", "learning_rate_monitor")
 DISPLAY_TRAINER = ("enable_progress_bar", "log_every_n_steps", "default_root_dir")
 REUSED_FILES = ("metrics.json", "per_sample.npz", "tables.md", "train_terms.json", "objectness_pr_roc.png")

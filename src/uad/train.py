@@ -22,6 +22,7 @@ from omegaconf import DictConfig, OmegaConf, open_dict
 from uad import CONFIG_DIR, ddp_hydra, run_reuse
 from uad import run_record as record
 from uad.checkpoint import config_differences, load_checkpoint, resolve_ckpt_path, run_dir_of
+from uad.closed_loop.drive_settings import drive_config, wanted, write_drive_settings
 from uad.instantiate import instantiate_callbacks, instantiate_loggers
 from uad.lit import UADLitModule
 from uad.open_loop import Evaluation, run_evaluation, write_report
@@ -35,6 +36,7 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
     output_dir = Path(cfg.paths.output_dir)
     ckpt_path = resolve_ckpt_path(cfg.ckpt_path, cfg.paths.log_dir, cfg.task_name, cfg.run_name)
     model_cfg = OmegaConf.to_container(cfg.model, resolve=True)
+    drive_cfg = drive_config(cfg.get("drive"))  # checked before the fit, written after it
     if ckpt_path:
         _continue_run(cfg, ckpt_path, model_cfg)
     save_resolved_config(cfg, output_dir)
@@ -89,8 +91,14 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
             objects.update(rows=rows, evaluation=evaluation, evaluated_ckpt=best)
             if key is not None:
                 run_reuse.record_run(reuse.index_dir, key, output_dir)
+        drive = {}
+        if trainer.is_global_zero and wanted(drive_cfg):
+            ckpt = _drive_checkpoint(output_dir, objects.get("evaluated_ckpt"), trainer)
+            drive = write_drive_settings(
+                output_dir, drive_cfg, ckpt, datamodule.val_dataloader(), rank_zero_info
+            )
         if trainer.is_global_zero:
-            _write_train_record(cfg, output_dir, trainer, datamodule, metrics, started, key)
+            _write_train_record(cfg, output_dir, trainer, datamodule, metrics, started, key, drive)
         if cfg.get("closed_loop") and trainer.is_global_zero:
             from uad.closed_loop.app import closed_loop_after_fit
 
@@ -104,9 +112,10 @@ def train(cfg: DictConfig) -> tuple[dict, dict]:
 
 
 def _write_train_record(
-    cfg, output_dir: Path, trainer, datamodule, metrics: dict, started: float, key: str | None
+    cfg, output_dir: Path, trainer, datamodule, metrics: dict, started: float, key: str | None, drive: dict
 ) -> None:
-    """record.json (uad.run_record): seed, budget, fingerprint, the drive rounds the run read, metrics."""
+    """record.json (uad.run_record): seed, budget, fingerprint, the drive rounds the run read, its drive
+    settings (drive.yaml), metrics."""
     train_data = datamodule.dataset("train")
     record.write_record(
         output_dir,
@@ -124,6 +133,7 @@ def _write_train_record(
         init_from=cfg.get("init_from"),
         train_samples=len(train_data),
         drive_rounds=list(getattr(train_data, "round_paths", [])),
+        drive_settings=drive or None,
     )
 
 
@@ -145,6 +155,13 @@ def _checkpoint_to_evaluate(trainer: L.Trainer, output_dir: Path) -> str:
     final = output_dir / "checkpoints" / "final.ckpt"
     trainer.save_checkpoint(final)
     return str(final)
+
+
+def _drive_checkpoint(output_dir: Path, evaluated: str | None, trainer: L.Trainer) -> str:
+    """The checkpoint `closed_loop.py ckpt_path=<run dir>` drives (last.ckpt), which the drive settings
+    are calibrated on; the evaluated one where the run keeps no last.ckpt."""
+    last = output_dir / "checkpoints" / "last.ckpt"
+    return str(last) if last.is_file() else evaluated or _checkpoint_to_evaluate(trainer, output_dir)
 
 
 def init_weights(lit: UADLitModule, ckpt_path: str, model_cfg: dict) -> None:

@@ -1,8 +1,9 @@
 """The drives of an ablation multirun: each job's checkpoint driven closed loop, read per route.
 
 `scripts/drive_ablation.py <multirun> --tag <tag>` drives every finished job with `scripts/closed_loop.py`
-into `<job>/<tag>/` (a job that reused a twin drives the twin's checkpoint, into its own dir). Here a
-job's drive is its route JSONs (`<job>/<tag>/closed_loop/uad/<route>.json`), and a row's drives give,
+into `<job>/<tag>/` (a job that reused a twin drives the twin's checkpoint, into the twin's run dir: one
+drive per checkpoint, whichever tables hold it). Here a job's drive is its route JSONs
+(`<run>/<tag>/closed_loop/uad/<route>.json`), and a row's drives give,
 per seed, the values the paired bootstrap of `uad.ablations.paired` compares:
 
 - per route (paired by route name): `ds`, `rc`, `penalty`, `outside_share` as the route JSON has them,
@@ -39,7 +40,8 @@ class Drive:
 
 
 def drive_dir(job: Job, tag: str) -> Path:
-    return job.path / tag
+    """Where the job's checkpoint is driven under `tag`: in its own run dir, or its twin's if it reused one."""
+    return Path(job.reused_from or job.path) / tag
 
 
 def load_drive(job: Job, tag: str, agent: str = "uad") -> Drive | None:

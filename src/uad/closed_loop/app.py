@@ -18,6 +18,7 @@ from uad import run_record as record
 from uad.checkpoint import resolve_ckpt_path, run_dir_of
 from uad.closed_loop.agents import agent_names, build_agents, fit_inputs, fit_target_distance
 from uad.closed_loop.agents.uad import training_run_value
+from uad.closed_loop.drive_settings import DRIVE_FILE, apply_drive_settings, describe, read_drive_settings
 from uad.closed_loop.evaluate import evaluate_agents
 from uad.closed_loop.report import benchmark_line, write_summary
 from uad.closed_loop.routes import RouteSetConfig, build_route_set
@@ -68,6 +69,10 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
         OmegaConf.to_container(v, resolve=True) if OmegaConf.is_config(v) else v
         for v in (cfg.get("uad_model", {}), cfg.get("uad_stop_release"))
     )
+    drive = read_drive_settings(ckpt) if ckpt and cfg.get("drive_settings", True) else {}
+    if drive:
+        uad_model, release = apply_drive_settings(drive, uad_model, release)
+        log(f"the run's drive settings ({run_dir_of(ckpt) / DRIVE_FILE}): {describe(drive)}")
     agents = build_agents(
         names, ckpt, seed, fitted, int(cfg.queue_length), fit_target_distance(run), uad_model, release
     )
@@ -103,6 +108,7 @@ def run_closed_loop(cfg: DictConfig, ckpt_path: str | None = None, out_dir=None,
         sim=OmegaConf.to_container(cfg.sim, resolve=True),
         uad_model=uad_model,
         uad_stop_release=release,
+        drive_settings=drive or None,
     )
     log("\n" + markdown)
     for name, s in summaries.items():
