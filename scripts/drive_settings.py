@@ -45,9 +45,9 @@ def main(argv=None) -> None:
         raise SystemExit(
             f"drive_settings: {config} has no drive settings; give --stop-calibration and/or --release"
         )
-    _, datamodule = run_model_and_data(args.run, "validate")
+    model, datamodule = run_model_and_data(args.run, "validate")  # its last.ckpt, as a drive loads it
     ckpt = resolve_ckpt_path(str(args.run), "logs", "train", "**")
-    write_drive_settings(args.run, drive, ckpt, datamodule.val_dataloader())
+    write_drive_settings(args.run, drive, ckpt, datamodule.val_dataloader(), model=model)
 
 
 if __name__ == "__main__":

@@ -25,7 +25,8 @@ from omegaconf import OmegaConf
 from uad.checkpoint import run_dir_of
 
 DRIVE_FILE = "drive.yaml"
-DRIVE_KEYS = ("stop_calibration", "calibration_batches", "stop_release")
+DRIVE_KEYS = ("stop_calibration", "calibration_batches", "stop_release")  # the train config's `drive` node
+SETTINGS_KEYS = ("stop_threshold", "stop_release", "checkpoint", "calibration")  # drive.yaml
 
 
 def drive_config(node) -> dict:
@@ -50,19 +51,19 @@ def wanted(drive: dict) -> bool:
     return drive.get("stop_calibration") is not None or bool(drive.get("stop_release"))
 
 
-def write_drive_settings(run_dir, drive, ckpt_path: str, loader, log=print) -> dict:
-    """Calibrate (if `drive.stop_calibration`) the stop of `ckpt_path` on `loader` (the val split) and
-    write `<run_dir>/drive.yaml`; returns its content ({} and no file when `drive` sets nothing)."""
+def write_drive_settings(run_dir, drive: dict, ckpt_path: str, loader, log=print, model=None) -> dict:
+    """Calibrate (if `drive.stop_calibration`; `drive` as `drive_config` returns it) the stop of
+    `ckpt_path` (`model`: that checkpoint already loaded as a drive loads it) on `loader` (the val split)
+    and write `<run_dir>/drive.yaml`; returns its content ({} and no file when `drive` sets nothing)."""
     from uad.closed_loop.agents.uad import UADAgent
     from uad.closed_loop.stop_calibration import CALIBRATION_GRID, calibrated_threshold, early_cut_shares
 
-    drive = drive_config(drive)
     settings = {}
     if drive.get("stop_release"):
         settings["stop_release"] = dict(drive["stop_release"])
     share = drive.get("stop_calibration")
     if share is not None:
-        model = UADAgent(ckpt_path).model
+        model = model or UADAgent(ckpt_path).model
         if model.contact is None:
             raise ValueError(
                 f"drive.stop_calibration={share}: checkpoint {ckpt_path} has no ground-contact head "
@@ -95,7 +96,7 @@ def read_drive_settings(ckpt_file: str) -> dict:
     if not path.is_file():
         return {}
     settings = OmegaConf.to_container(OmegaConf.load(path), resolve=True)
-    unknown = sorted(set(settings) - {"stop_threshold", "stop_release", "checkpoint", "calibration"})
+    unknown = sorted(set(settings) - set(SETTINGS_KEYS))
     if unknown:
         raise ValueError(f"{path}: unknown key(s) {unknown}")
     calibrated_on = settings.get("checkpoint")
