@@ -31,3 +31,4 @@ aggregation:                # uad.closed_loop.aggregation.AggregationConfig
   round_share: 0.3          # share of the fine-tuning draws from the rounds (null: uniform over all samples)
   takeover_distance: 2.0    # m from the route beyond which the expert drives
   workers: 2                # routes driven in parallel processes (the same drives as 1)
+  crossers: null            # extra walkers crossing each round's routes (null: the round-0 run's data.dataset.recovery.crossers)

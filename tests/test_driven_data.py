@@ -267,6 +267,31 @@ def test_data_stats_shows_how_far_recovery_samples_lie_from_the_lane(tmp_path, c
     assert "## synthetic town, split `train` (40 samples)" in out
 
 
+def test_aggregation_rounds_meet_the_recipes_route_crossers(tmp_path):
+    """The on-policy drives have as many extra route crossers as the run's recovery drives (read from
+    the run that wrote the checkpoint), unless `aggregation.crossers` says otherwise."""
+    from uad.closed_loop.aggregation import AggregationConfig, round_crossers, round_routes
+
+    run = tmp_path / "run"
+    (run / "checkpoints").mkdir(parents=True)
+    ckpt = str(run / "checkpoints" / "last.ckpt")
+    OmegaConf.save(
+        {"data": {"dataset": {"recovery": {"episodes": 4, "crossers": 3}}}}, run / "config_resolved.yaml"
+    )
+    assert round_crossers(AggregationConfig(), ckpt) == 3
+    assert round_crossers(AggregationConfig(crossers=0), ckpt) == 0
+    OmegaConf.save({"data": {"dataset": {"recovery": None}}}, run / "config_resolved.yaml")
+    assert round_crossers(AggregationConfig(), ckpt) == 0
+    with pytest.raises(FileNotFoundError, match=r"other\.ckpt.*aggregation\.crossers"):
+        round_crossers(AggregationConfig(), str(tmp_path / "bare" / "other.ckpt"))
+    with pytest.raises(ValueError, match="crossers must be >= 0 or null, got -1"):
+        AggregationConfig(crossers=-1)
+    config = AggregationConfig(routes_per_round=2, route_length=60.0)
+    plain, crossed = round_routes(config, 1), round_routes(config, 1, crossers=3)
+    assert [s.name for s in crossed] == [s.name for s in plain]
+    assert {s.crossers for s in plain} == {0} and {s.crossers for s in crossed} == {3}
+
+
 @pytest.mark.slow
 def test_aggregation_loop_runs_at_toy_size_through_its_command(tmp_path):
     """`python scripts/aggregate.py`: round 0 fits the toy recipe, round 1 drives it on a training

@@ -4,7 +4,8 @@ Round 0 fits the training recipe (`train.py` with `train_overrides`) or starts f
 round r >= 1 then drives the latest checkpoint closed loop on routes of a *training* town seed
 (`round_routes`: scene indices of their own per round, never a route set's seed), with the expert
 labelling every tick from the ego's actual state and, in a share `mix[r]` of the ticks, driving
-(DAgger's beta); the drives become one round file (`rounds/round_<r>.json`, a key per tick, no pixels,
+(DAgger's beta), with as many extra route crossers as the recipe's recovery drives (`crossers`); the
+drives become one round file (`rounds/round_<r>.json`, a key per tick, no pixels,
 with the checkpoint and routes as provenance). The recipe is then fine-tuned from the latest weights
 (`init_from`) for `finetune_steps` on the clean data, its recovery data and every round so far (the
 rounds drawn `round_share` of the time, `data.driven_share`), and
@@ -22,7 +23,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -48,8 +49,11 @@ class AggregationConfig:
     round_share: float | None = 0.3  # share of the fine-tuning draws from the rounds (null: uniform)
     takeover_distance: float = 2.0  # m from the route beyond which the expert drives (a safety driver)
     workers: int = 2  # routes driven in parallel processes
+    crossers: int | None = None  # extra route crossers per drive (null: the round-0 run's recovery.crossers)
 
     def __post_init__(self):
+        if self.crossers is not None and int(self.crossers) < 0:
+            raise ValueError(f"aggregation: crossers must be >= 0 or null, got {self.crossers}")
         if self.rounds < 0 or self.routes_per_round < 1 or self.finetune_steps < 1:
             raise ValueError(
                 "aggregation: need rounds >= 0, routes_per_round >= 1 and finetune_steps >= 1, got "
@@ -61,8 +65,9 @@ class AggregationConfig:
             )
 
 
-def round_routes(config: AggregationConfig, round_index: int) -> list:
-    """The training routes of round `round_index` (>= 1): their own scene indices per round."""
+def round_routes(config: AggregationConfig, round_index: int, crossers: int = 0) -> list:
+    """The training routes of round `round_index` (>= 1): their own scene indices per round, with
+    `crossers` more walkers crossing each (as the recipe's recovery drives have them)."""
     start = config.first_index + (round_index - 1) * config.index_stride
     routes = RouteSetConfig(
         town_seed=config.town_seed,
@@ -71,7 +76,28 @@ def round_routes(config: AggregationConfig, round_index: int) -> list:
         first_index=start,
         reserved_seeds=(),
     )
-    return build_route_set(routes, limit=config.index_stride)
+    return [
+        replace(spec, crossers=int(crossers)) for spec in build_route_set(routes, limit=config.index_stride)
+    ]
+
+
+def round_crossers(config: AggregationConfig, ckpt: str) -> int:
+    """The crossers of the rounds' drives: the config's, else those of the recovery drives of the run
+    that wrote `ckpt` (<run>/checkpoints/<name>.ckpt), so the on-policy drives meet the town the
+    recipe's own drives met."""
+    if config.crossers is not None:
+        return int(config.crossers)
+    run_dir = Path(ckpt).resolve().parent.parent
+    resolved = run_dir / "config_resolved.yaml"
+    if not resolved.is_file():
+        raise FileNotFoundError(
+            f"aggregation: {resolved} does not exist, so the crossers of {ckpt}'s recovery drives are "
+            "unknown; set aggregation.crossers"
+        )
+    from omegaconf import OmegaConf
+
+    recovery = OmegaConf.load(resolved).data.dataset.get("recovery") or {}
+    return int(recovery.get("crossers") or 0)
 
 
 def drive_round(
@@ -124,8 +150,9 @@ def run_aggregation(
     rows = [_row(0, ckpt, [], score_round(val_score, ckpt, out / "round_0", fitted, log))]
     _write(out, rows, config)
     rounds: list[str] = []
+    crossers = round_crossers(config, ckpt) if config.rounds else 0
     for r in range(1, config.rounds + 1):
-        routes = round_routes(config, r)
+        routes = round_routes(config, r, crossers)
         mix = float(config.mix[r - 1])
         round_file = out / "rounds" / f"round_{r}.json"
         if round_file.is_file() and not fitted:
