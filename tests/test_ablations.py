@@ -292,7 +292,7 @@ def test_make_tables_measures_fps_from_the_jobs_model_config(tmp_path):
 
 
 @pytest.mark.slow
-def test_seed_sweep_collects_into_mean_std_and_the_next_table_reuses_it(tmp_path):
+def test_seed_sweep_collects_into_mean_std_and_the_next_table_reuses_it(tmp_path, monkeypatch):
     """Two seeds of Tab. 3's full method train and collect into one mean ± std cell; their per-sample
     files reproduce metrics.json on the same val samples; Tab. 4's full method (the same resolved
     config) then reuses both runs instead of training."""
@@ -332,6 +332,9 @@ def test_seed_sweep_collects_into_mean_std_and_the_next_table_reuses_it(tmp_path
     cell = MeanStd(drm)
     assert f"| {l2:.2f} ± {l2.std:.2f} |" in row and f"| {cell:.2e} ± {cell.std:.1e} |" in row
     assert md.count("ok, reused from") == 2
+    monkeypatch.chdir(tmp_path)  # a twin under the working directory is named by its relative path
+    md = _make_tables().main([str(second), "--bootstrap", "200", "--fps", "none"]).read_text()
+    assert "| 0 | ok, reused from losses/0 |" in md and "| 1 | ok, reused from losses/1 |" in md
 
 
 def _drive(root: Path, num: int, row: str, seed: int, routes: list[tuple[str, float, int, list]]) -> None:

@@ -184,6 +184,15 @@ def markdown_to_latex(md: str, table: Table) -> str:
     return "\n".join(out) + "\n"
 
 
+def shown_path(path: str) -> str:
+    """`path` relative to the working directory when it lies under it (a table names the repo's
+    logs/..., not the machine's absolute path), else as it is."""
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
 def job_list(table: Table, jobs: dict[str, list[Job]], multirun: Path) -> str:
     lines = ["| row | seed | job | status |", "|:---|---:|:---|:---|"]
     for r in table.rows:
@@ -195,7 +204,7 @@ def job_list(table: Table, jobs: dict[str, list[Job]], multirun: Path) -> str:
             elif job.metrics is None:
                 status = f"failed: no metrics.json {job.error}".strip()
             else:
-                status = f"ok, reused from {job.reused_from}" if job.reused_from else "ok"
+                status = f"ok, reused from {shown_path(job.reused_from)}" if job.reused_from else "ok"
             seed = "-" if job.seed is None else job.seed
             lines.append(f"| {r.key} | {seed} | {job.path.relative_to(multirun)} | {status} |")
     return "\n".join(lines)
