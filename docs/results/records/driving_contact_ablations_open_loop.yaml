@@ -1,16 +1,20 @@
-# The driving recipe (experiment=driving_contact, seeds 1-3) and two ablation rows of it (L_imi only: seeds 1-2 so far;
-# no rotated views: seeds 1-3), 2026-12-25, the 2-core
-# AMD EPYC: Tab. 3 row 1 (python train.py -m ablation=losses experiment=driving_contact +rows/losses=imi seed=<s>) and
-# Tab. 5 row 1 (python train.py -m ablation=direction experiment=driving_contact +rows/direction=none seed=<s>); the
-# reference is the recipe's own fits (logs/driving/contactx_seed<s>, which both tables' full-method row reuses).
+# The driving recipe (experiment=driving_contact) and ablation rows of it, 2026-12-25, the 2-core AMD EPYC:
+#   UAD, driving_contact (all five losses, rotated views, consistency): seeds 1-3, python train.py experiment=driving_contact seed=<s>
+#   Tab. 3 row 1: L_imi only (L_spat, L_drm, L_dir, L_cons off): seeds 1-3, python train.py -m ablation=losses experiment=driving_contact +rows/losses=imi seed=<s>
+#   Tab. 5 row 1: no rotated views, no consistency: seeds 1-3, python train.py -m ablation=direction experiment=driving_contact +rows/direction=none seed=<s>
+#   Tab. 5 row 2: rotated views, no consistency: seeds 1-3, python train.py -m ablation=direction experiment=driving_contact +rows/direction=augment seed=<s>
+# Every full-method row of Tab. 3 / 5 / 7 reuses the recipe's own fits (logs/driving/contactx_seed<s>); Tab. 7's
+# UAD* is Tab. 5 row 1 (the same resolved config, reused).
 # Open loop (NoAvg, val split, 320 samples; each fit's evaluation, its stop at the config's 0.5), from the train records.
 # python scripts/records_table.py docs/results/records/driving_contact_ablations_open_loop.yaml
 kind: open_loop
 columns: [l2_avg, col_avg]
 rows:
-  - name: "UAD, driving_contact (all five losses, rotated views)"
+  - name: "UAD, driving_contact (all five losses, rotated views, consistency)"
     records: [docs/results/records/train/driving_contact_scratch_seed1.json, docs/results/records/train/driving_contact_scratch_seed2.json, docs/results/records/train/driving_contact_scratch_seed3.json]
   - name: "Tab. 3 row 1: L_imi only (L_spat, L_drm, L_dir, L_cons off)"
-    records: [docs/results/records/train/ablation_losses_imi_driving_contact_seed1.json, docs/results/records/train/ablation_losses_imi_driving_contact_seed2.json]
+    records: [docs/results/records/train/ablation_losses_imi_driving_contact_seed1.json, docs/results/records/train/ablation_losses_imi_driving_contact_seed2.json, docs/results/records/train/ablation_losses_imi_driving_contact_seed3.json]
   - name: "Tab. 5 row 1: no rotated views, no consistency"
     records: [docs/results/records/train/ablation_direction_none_driving_contact_seed1.json, docs/results/records/train/ablation_direction_none_driving_contact_seed2.json, docs/results/records/train/ablation_direction_none_driving_contact_seed3.json]
+  - name: "Tab. 5 row 2: rotated views, no consistency"
+    records: [docs/results/records/train/ablation_direction_augment_driving_contact_seed1.json, docs/results/records/train/ablation_direction_augment_driving_contact_seed2.json, docs/results/records/train/ablation_direction_augment_driving_contact_seed3.json]

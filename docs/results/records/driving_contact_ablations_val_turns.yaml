@@ -1,25 +1,28 @@
-# The driving recipe (experiment=driving_contact, seeds 1-3) and two ablation rows of it (L_imi only: seeds 1-2 so far;
-# no rotated views: seeds 1-3), 2026-12-25, the 2-core
-# AMD EPYC: Tab. 3 row 1 (python train.py -m ablation=losses experiment=driving_contact +rows/losses=imi seed=<s>) and
-# Tab. 5 row 1 (python train.py -m ablation=direction experiment=driving_contact +rows/direction=none seed=<s>); the
-# reference is the recipe's own fits (logs/driving/contactx_seed<s>, which both tables' full-method row reuses).
-# Each checkpoint driven once on routes=val_turns (the val town's routes with 3 turns or more) with its drive.yaml
-# (stop threshold calibrated on its val split, the release): python scripts/drive_ablation.py <multirun> --tag
-# cl_val_turns routes=val_turns workers=2 animate=false
+# The driving recipe (experiment=driving_contact) and ablation rows of it, 2026-12-25, the 2-core AMD EPYC:
+#   UAD, driving_contact (all five losses, rotated views, consistency): seeds 1-3, python train.py experiment=driving_contact seed=<s>
+#   Tab. 3 row 1: L_imi only (L_spat, L_drm, L_dir, L_cons off): seeds 1-3, python train.py -m ablation=losses experiment=driving_contact +rows/losses=imi seed=<s>
+#   Tab. 5 row 1: no rotated views, no consistency: seeds 1-3, python train.py -m ablation=direction experiment=driving_contact +rows/direction=none seed=<s>
+#   Tab. 5 row 2: rotated views, no consistency: seeds 1-3, python train.py -m ablation=direction experiment=driving_contact +rows/direction=augment seed=<s>
+# Every full-method row of Tab. 3 / 5 / 7 reuses the recipe's own fits (logs/driving/contactx_seed<s>); Tab. 7's
+# UAD* is Tab. 5 row 1 (the same resolved config, reused).
+# Closed loop, routes=val_turns (the val town's 10 routes of 250 m with 3 turns or more).
+# Each checkpoint driven once with its drive.yaml (stop threshold calibrated on its val split, the release):
+# python scripts/drive_ablation.py <multirun> --tag cl_val_turns routes=val_turns workers=2 animate=false
 # python scripts/records_table.py docs/results/records/driving_contact_ablations_val_turns.yaml
 rows:
-  - name: "UAD, driving_contact (all five losses, rotated views)"
+  - name: "UAD, driving_contact (all five losses, rotated views, consistency)"
     agent: uad
     records: [docs/results/records/closed_loop/driving_contact_scratch_seed1_val_turns.json, docs/results/records/closed_loop/driving_contact_scratch_seed2_val_turns.json, docs/results/records/closed_loop/driving_contact_scratch_seed3_val_turns.json]
   - name: "Tab. 3 row 1: L_imi only (L_spat, L_drm, L_dir, L_cons off)"
     agent: uad
-    records: [docs/results/records/closed_loop/ablation_losses_imi_driving_contact_seed1_val_turns.json, docs/results/records/closed_loop/ablation_losses_imi_driving_contact_seed2_val_turns.json]
+    records: [docs/results/records/closed_loop/ablation_losses_imi_driving_contact_seed1_val_turns.json, docs/results/records/closed_loop/ablation_losses_imi_driving_contact_seed2_val_turns.json, docs/results/records/closed_loop/ablation_losses_imi_driving_contact_seed3_val_turns.json]
   - name: "Tab. 5 row 1: no rotated views, no consistency"
     agent: uad
     records: [docs/results/records/closed_loop/ablation_direction_none_driving_contact_seed1_val_turns.json, docs/results/records/closed_loop/ablation_direction_none_driving_contact_seed2_val_turns.json, docs/results/records/closed_loop/ablation_direction_none_driving_contact_seed3_val_turns.json]
-  - name: "UAD, driving_contact (all five losses, rotated views), seeds 1-2 (imi's seeds)"
+  - name: "Tab. 5 row 2: rotated views, no consistency"
     agent: uad
-    records: [docs/results/records/closed_loop/driving_contact_scratch_seed1_val_turns.json, docs/results/records/closed_loop/driving_contact_scratch_seed2_val_turns.json]
+    records: [docs/results/records/closed_loop/ablation_direction_augment_driving_contact_seed1_val_turns.json, docs/results/records/closed_loop/ablation_direction_augment_driving_contact_seed2_val_turns.json, docs/results/records/closed_loop/ablation_direction_augment_driving_contact_seed3_val_turns.json]
 compare:
-  - {a: "Tab. 3 row 1: L_imi only (L_spat, L_drm, L_dir, L_cons off)", b: "UAD, driving_contact (all five losses, rotated views), seeds 1-2 (imi's seeds)"}
-  - {a: "Tab. 5 row 1: no rotated views, no consistency", b: "UAD, driving_contact (all five losses, rotated views)"}
+  - {a: "Tab. 3 row 1: L_imi only (L_spat, L_drm, L_dir, L_cons off)", b: "UAD, driving_contact (all five losses, rotated views, consistency)"}
+  - {a: "Tab. 5 row 1: no rotated views, no consistency", b: "UAD, driving_contact (all five losses, rotated views, consistency)"}
+  - {a: "Tab. 5 row 2: rotated views, no consistency", b: "UAD, driving_contact (all five losses, rotated views, consistency)"}
