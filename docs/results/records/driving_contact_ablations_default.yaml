@@ -15,13 +15,14 @@ rows:
     records: [docs/results/records/closed_loop/driving_contact_scratch_seed1_default_plain.json, docs/results/records/closed_loop/driving_contact_scratch_seed2_default_plain.json, docs/results/records/closed_loop/driving_contact_scratch_seed3_default_plain.json]
   - name: "Tab. 3 row 1: L_imi only (L_spat, L_drm, L_dir, L_cons off)"
     agent: uad
-    records: [docs/results/records/closed_loop/ablation_losses_imi_driving_contact_seed1_default.json, docs/results/records/closed_loop/ablation_losses_imi_driving_contact_seed2_default.json]
+    records: [docs/results/records/closed_loop/ablation_losses_imi_driving_contact_seed1_default.json, docs/results/records/closed_loop/ablation_losses_imi_driving_contact_seed2_default.json, docs/results/records/closed_loop/ablation_losses_imi_driving_contact_seed3_default.json]
   - name: "Tab. 5 row 1: no rotated views, no consistency"
     agent: uad
     records: [docs/results/records/closed_loop/ablation_direction_none_driving_contact_seed1_default.json, docs/results/records/closed_loop/ablation_direction_none_driving_contact_seed2_default.json, docs/results/records/closed_loop/ablation_direction_none_driving_contact_seed3_default.json]
-  - name: "UAD, driving_contact (all five losses, rotated views, consistency), seeds 1-2 (imi's seeds)"
+  - name: "Tab. 5 row 2: rotated views, no consistency"
     agent: uad
-    records: [docs/results/records/closed_loop/driving_contact_scratch_seed1_default_plain.json, docs/results/records/closed_loop/driving_contact_scratch_seed2_default_plain.json]
+    records: [docs/results/records/closed_loop/ablation_direction_augment_driving_contact_seed1_default.json, docs/results/records/closed_loop/ablation_direction_augment_driving_contact_seed2_default.json, docs/results/records/closed_loop/ablation_direction_augment_driving_contact_seed3_default.json]
 compare:
-  - {a: "Tab. 3 row 1: L_imi only (L_spat, L_drm, L_dir, L_cons off)", b: "UAD, driving_contact (all five losses, rotated views, consistency), seeds 1-2 (imi's seeds)"}
+  - {a: "Tab. 3 row 1: L_imi only (L_spat, L_drm, L_dir, L_cons off)", b: "UAD, driving_contact (all five losses, rotated views, consistency)"}
   - {a: "Tab. 5 row 1: no rotated views, no consistency", b: "UAD, driving_contact (all five losses, rotated views, consistency)"}
+  - {a: "Tab. 5 row 2: rotated views, no consistency", b: "UAD, driving_contact (all five losses, rotated views, consistency)"}
