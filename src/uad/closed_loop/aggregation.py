@@ -87,8 +87,9 @@ def round_crossers(config: AggregationConfig, ckpt: str) -> int:
     recipe's own drives met."""
     if config.crossers is not None:
         return int(config.crossers)
-    run_dir = Path(ckpt).resolve().parent.parent
-    resolved = run_dir / "config_resolved.yaml"
+    from uad.checkpoint import run_dir_of
+
+    resolved = run_dir_of(ckpt) / "config_resolved.yaml"
     if not resolved.is_file():
         raise FileNotFoundError(
             f"aggregation: {resolved} does not exist, so the crossers of {ckpt}'s recovery drives are "

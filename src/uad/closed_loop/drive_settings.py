@@ -63,7 +63,7 @@ def write_drive_settings(run_dir, drive: dict, ckpt_path: str, loader, log=print
         settings["stop_release"] = dict(drive["stop_release"])
     share = drive.get("stop_calibration")
     if share is not None:
-        model = model or UADAgent(ckpt_path).model
+        model = model if model is not None else UADAgent(ckpt_path).model
         if model.contact is None:
             raise ValueError(
                 f"drive.stop_calibration={share}: checkpoint {ckpt_path} has no ground-contact head "
